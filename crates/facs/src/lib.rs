@@ -1,1 +1,43 @@
-//! placeholder
+//! The Facial Action Coding System for tension: the AU catalogue, intensities, notation,
+//! timelines, AU-to-muscle tables, EMFACS and ARKit mappings, and OpenFace CSV.
+//!
+//! This crate is the AU parser of Platt & Badler (1981): from a list of action units to the
+//! muscle status of the face. It knows nothing about meshes or physics.
+//!
+//! ```
+//! use facs::{AuSet, IntensityScale, Muscle, MuscleTable, Side};
+//!
+//! let set: AuSet = "R1+2B+4C+L12E".parse()?;
+//! assert_eq!(set.to_string(), "R1+2B+4C+L12E");
+//! let (muscles, rigid) = set.to_status(&MuscleTable::default(), &IntensityScale::default());
+//! assert_eq!(muscles.get(Muscle::ZygomaticusMajor, Side::Left), 1.0);
+//! assert_eq!(muscles.get(Muscle::ZygomaticusMajor, Side::Right), 0.0);
+//! assert_eq!(rigid.jaw_open, 0.0);
+//! # Ok::<(), facs::NotationError>(())
+//! ```
+#![warn(missing_docs)]
+
+pub mod arkit;
+pub mod catalogue;
+pub mod emotion;
+pub mod error;
+pub mod intensities;
+pub mod intensity;
+mod json;
+pub mod muscle;
+pub mod notation;
+pub mod rigid;
+pub mod rules;
+pub mod status;
+pub mod table;
+
+pub use arkit::{Blendshape, aus_from_blendshapes, blendshapes_from_aus};
+pub use catalogue::{ActionUnit, AuInfo, AuKind, Region, catalogue};
+pub use emotion::Emotion;
+pub use error::{JsonError, NotationError, OpenFaceError, StatusError, UnknownName};
+pub use intensities::AuIntensities;
+pub use intensity::{Intensity, IntensityScale, PerLetter};
+pub use muscle::{Laterality, Muscle, Side};
+pub use notation::{AuScore, AuSet};
+pub use status::{Channel, MuscleStatus, PerSide, RigidStatus, muscle_status_csv_header};
+pub use table::{CombineRule, MuscleTable, MuscleWeight, WeightSide};
