@@ -29,8 +29,9 @@ pub(crate) fn block_on<F: Future>(future: F) -> F::Output {
     }
 }
 
-/// A device and queue of the best adapter there is, with that adapter's description.
-/// `WGPU_BACKEND` and the other wgpu environment variables are honoured.
+/// A device and queue of the best adapter there is, with that adapter's description: one
+/// instance over all backends, a hardware adapter first, then a fallback (software) one such as
+/// lavapipe. `WGPU_BACKEND` and the other wgpu environment variables are honoured.
 pub(crate) fn open_device() -> Result<(wgpu::Device, wgpu::Queue, wgpu::AdapterInfo), RenderError> {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
     desc.backends = wgpu::Backends::all();
@@ -45,8 +46,14 @@ pub(crate) fn open_device() -> Result<(wgpu::Device, wgpu::Queue, wgpu::AdapterI
     };
     let adapter = match request(false) {
         Ok(a) => a,
-        Err(first) => request(true).map_err(|second| RenderError::NoAdapter {
-            tried: format!("all backends: {first}; fallback adapter: {second}"),
+        Err(first) => request(true).map_err(|second| {
+            let (first, second) = (first.to_string(), second.to_string());
+            let tried = if first == second {
+                format!("all backends, hardware and fallback: {first}")
+            } else {
+                format!("all backends: {first}; fallback adapter: {second}")
+            };
+            RenderError::NoAdapter { tried }
         })?,
     };
     let info = adapter.get_info();

@@ -47,3 +47,17 @@ pub(crate) struct PointInstance {
     pub color: [f32; 3],
     pub _pad: f32,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The WGSL side (`Frame`, vertex layouts) assumes exactly these sizes.
+    #[test]
+    fn records_have_the_sizes_the_shaders_assume() {
+        assert_eq!(size_of::<Frame>(), 64 + 5 * 16);
+        assert_eq!(size_of::<MeshVertex>(), 36);
+        assert_eq!(size_of::<LineVertex>(), 24);
+        assert_eq!(size_of::<PointInstance>(), 32);
+    }
+}
