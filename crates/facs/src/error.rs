@@ -213,3 +213,24 @@ pub enum StatusError {
     #[error("unknown muscle status channel `{0}`")]
     UnknownChannel(String),
 }
+
+/// An invalid timeline event or track built in code.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+pub enum TimelineError {
+    /// An event's times are not finite, negative, or out of order.
+    #[error("event for AU {au}: {reason}")]
+    InvalidEvent {
+        /// The event's action unit number.
+        au: u8,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// A track's samples are not in strictly increasing time or not finite.
+    #[error("track for AU {au}: {reason}")]
+    InvalidTrack {
+        /// The track's action unit number.
+        au: u8,
+        /// What is wrong.
+        reason: &'static str,
+    },
+}
