@@ -38,5 +38,10 @@ pub use png::save_png_atomic;
 pub use renderer::{RenderConfig, Renderer, SHADERS};
 pub use scene::{DEFAULT_SKIN, Layer, LineGeometry, LineInput, MeshInput, Overlays, PointInput, Scene, Style};
 
+/// The README's example compiles as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;
+
 /// The wgpu this crate is built against, for [`Renderer::with_device`] callers.
 pub use wgpu;

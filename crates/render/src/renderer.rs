@@ -274,12 +274,26 @@ impl Renderer {
 
     /// Draws `scene` through `camera` in `style` and reads the image back (top row first).
     pub fn render(&mut self, scene: &Scene<'_>, camera: &Camera, style: Style) -> Result<RgbaImage, RenderError> {
+        let mut image = RgbaImage::new(0, 0);
+        self.render_into(scene, camera, style, &mut image)?;
+        Ok(image)
+    }
+
+    /// [`Renderer::render`] into an existing image, reusing its allocation when the size is
+    /// unchanged (for animations of many frames). On error `image` is left as it was, or empty.
+    pub fn render_into(
+        &mut self,
+        scene: &Scene<'_>,
+        camera: &Camera,
+        style: Style,
+        image: &mut RgbaImage,
+    ) -> Result<(), RenderError> {
         scene.validate()?;
         camera.validate()?;
         let draws = self.fill_scratch(scene, style)?;
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let result = self.upload_and_draw(scene, camera, style, draws);
+        let result = self.upload_and_draw(scene, camera, style, draws, image);
         let oom = block_on(oom.pop());
         let invalid = block_on(scope.pop());
         if let Some(e) = invalid.or(oom) {
@@ -388,7 +402,8 @@ impl Renderer {
         camera: &Camera,
         style: Style,
         draws: DrawCounts,
-    ) -> Result<RgbaImage, RenderError> {
+        image: &mut RgbaImage,
+    ) -> Result<(), RenderError> {
         let (device, queue) = (&self.device, &self.queue);
         let s = &self.scratch;
         self.mesh_vertices
@@ -482,7 +497,7 @@ impl Renderer {
             },
         );
         queue.submit([encoder.finish()]);
-        read_back(device, t)
+        read_back(device, t, image)
     }
 }
 
@@ -639,8 +654,8 @@ fn create_targets(device: &wgpu::Device, config: RenderConfig, sample_count: u32
     })
 }
 
-/// Maps the readback buffer, waits for the GPU, and unpads the rows into an image.
-fn read_back(device: &wgpu::Device, t: &Targets) -> Result<RgbaImage, RenderError> {
+/// Maps the readback buffer, waits for the GPU, and unpads the rows into `image`.
+fn read_back(device: &wgpu::Device, t: &Targets, image: &mut RgbaImage) -> Result<(), RenderError> {
     let (tx, rx) = mpsc::channel();
     t.readback.map_async(wgpu::MapMode::Read, .., move |r| drop(tx.send(r)));
     device
@@ -650,7 +665,10 @@ fn read_back(device: &wgpu::Device, t: &Targets) -> Result<RgbaImage, RenderErro
         .map_err(|_| RenderError::Readback("the map callback never ran".into()))?
         .map_err(|e| RenderError::Readback(e.to_string()))?;
     let row = t.size.x as usize * 4;
-    let mut pixels = Vec::with_capacity(row * t.size.y as usize);
+    // Reuse the caller's pixels when the size matches; otherwise start from a fresh buffer.
+    let mut pixels = std::mem::replace(image, RgbaImage::new(0, 0)).into_raw();
+    pixels.clear();
+    pixels.reserve_exact(row * t.size.y as usize);
     {
         let view = t
             .readback
@@ -661,6 +679,7 @@ fn read_back(device: &wgpu::Device, t: &Targets) -> Result<RgbaImage, RenderErro
         }
     }
     t.readback.unmap();
-    RgbaImage::from_raw(t.size.x, t.size.y, pixels)
-        .ok_or_else(|| RenderError::Readback("the image has the wrong size".into()))
+    *image = RgbaImage::from_raw(t.size.x, t.size.y, pixels)
+        .ok_or_else(|| RenderError::Readback("the image has the wrong size".into()))?;
+    Ok(())
 }

@@ -254,8 +254,14 @@ fn the_same_scene_renders_bit_identical_pixels() {
     )
     .unwrap();
     assert!(r.render(&scene, &cam, Style::Shaded).unwrap() == first);
+    // A fresh device whose buffers must grow from a tiny first frame.
     let mut fresh = renderer(W, W, true).unwrap();
-    assert!(fresh.render(&scene, &cam, Style::Shaded).unwrap() == first);
+    let tiny = [[0, 1, 2]];
+    let tiny_scene = Scene::new().with_mesh(MeshInput::new(&h.positions, &tiny));
+    fresh.render(&tiny_scene, &cam, Style::Shaded).unwrap();
+    let mut reused = RgbaImage::new(W, W);
+    fresh.render_into(&scene, &cam, Style::Shaded, &mut reused).unwrap();
+    assert!(reused == first);
 }
 
 #[test]
