@@ -103,6 +103,11 @@ impl Emotion {
     }
 }
 
+/// The prototype of an emotion by name (any case), e.g. `emotion_prototype("fear")`.
+pub fn emotion_prototype(name: &str) -> Result<AuSet, UnknownName> {
+    name.parse::<Emotion>().map(Emotion::prototype)
+}
+
 impl fmt::Display for Emotion {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
@@ -162,5 +167,9 @@ mod tests {
         assert_eq!("FEAR".parse::<Emotion>(), Ok(Emotion::Fear));
         assert_eq!("happy".parse::<Emotion>(), Ok(Emotion::Happiness));
         assert!("boredom".parse::<Emotion>().is_err());
+        assert_eq!(
+            emotion_prototype("Anger").map(|s| s.to_string()),
+            Ok("4+5+7+23".to_string())
+        );
     }
 }

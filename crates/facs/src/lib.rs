@@ -4,6 +4,12 @@
 //! This crate is the AU parser of Platt & Badler (1981): from a list of action units to the
 //! muscle status of the face. It knows nothing about meshes or physics.
 //!
+//! The path through it: notation ([`AuSet`]), a [`Timeline`] or an OpenFace CSV
+//! ([`OpenFaceRecording`]) gives [`AuIntensities`]; a [`MuscleTable`] turns those into a
+//! [`MuscleStatus`] (one activation per muscle and side) and a [`RigidStatus`] (jaw, head, eyes,
+//! lids, air). [`IntensityScale`] maps letters A-E to activations; [`Emotion`] and [`Blendshape`]
+//! map EMFACS prototypes and ARKit blendshapes. The crate README documents the file formats.
+//!
 //! ```
 //! use facs::{AuSet, IntensityScale, Muscle, MuscleTable, Side};
 //!
@@ -35,7 +41,7 @@ pub mod timeline;
 
 pub use arkit::{Blendshape, aus_from_blendshapes, blendshapes_from_aus};
 pub use catalogue::{ActionUnit, AuInfo, AuKind, Region, catalogue};
-pub use emotion::Emotion;
+pub use emotion::{Emotion, emotion_prototype};
 pub use error::{JsonError, NotationError, OpenFaceError, StatusError, TimelineError, UnknownName};
 pub use intensities::AuIntensities;
 pub use intensity::{Intensity, IntensityScale, PerLetter};
