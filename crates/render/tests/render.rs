@@ -440,3 +440,57 @@ fn resize_and_shared_device_render_the_same_pixels() {
     assert!(matches!(r.resize(0, 10), Err(RenderError::InvalidSize { .. })));
     assert!(r.adapter_info().is_some_and(|i| !i.name.is_empty()));
 }
+
+#[test]
+fn several_meshes_draw_each_with_its_own_indices() {
+    let Some(mut r) = renderer(W, W, true) else { return };
+    let h = head::head(32, 48);
+    // A small blue eyeball standing out of the subject's right eye socket.
+    let ball = head::head(8, 12);
+    let centre = h.eyes[0] + Vec3::new(0.0, 0.0, 1.0);
+    let ball_positions: Vec<Vec3> = ball.positions.iter().map(|p| centre + *p * 0.15).collect();
+    let blue = vec![[0.1, 0.2, 1.0]; ball_positions.len()];
+    let scene = head_scene(&h).with_mesh(MeshInput::new(&ball_positions, &ball.triangles).with_colors(&blue));
+    let cam = Camera::front(bounds());
+    let img = r.render(&scene, &cam, Style::Shaded).unwrap();
+    assert!(is_blue(pixel_at(
+        &img,
+        cam.project(centre + Vec3::Z * 1.5, SIZE).unwrap()
+    )));
+    // The other eye stays dark, the nose skin.
+    let other = pixel_at(&img, cam.project(h.eyes[1], SIZE).unwrap());
+    assert!(other[..3].iter().all(|&c| c < 70), "left eye {other:?}");
+    // (The head's underside is blue too; it is in the image's lower half.)
+    let blues: Vec<_> = pixels_where(&img, is_blue)
+        .into_iter()
+        .filter(|&(_, y)| y < W / 2)
+        .collect();
+    assert!(
+        blues.len() > 10 && blues.iter().all(|&(x, _)| x < W / 2),
+        "the eyeball is on the subject's right only"
+    );
+}
+
+#[test]
+fn given_normals_are_used_instead_of_computed_ones() {
+    let Some(mut r) = renderer(W, W, false) else { return };
+    let h = head::head(32, 48);
+    let flat = vec![Vec3::Z; h.positions.len()];
+    let skin = vec![head::SKIN; h.positions.len()];
+    let cam = Camera::front(bounds()).orthographic();
+    let (a, b) = (Vec3::new(-5.0, 4.0, 7.5), Vec3::new(5.0, -4.0, 7.5));
+    let render = |r: &mut Renderer, mesh: MeshInput<'_>| {
+        let img = r.render(&Scene::new().with_mesh(mesh), &cam, Style::Shaded).unwrap();
+        (
+            pixel_at(&img, cam.project(a, SIZE).unwrap()),
+            pixel_at(&img, cam.project(b, SIZE).unwrap()),
+        )
+    };
+    let mesh = MeshInput::new(&h.positions, &h.triangles).with_colors(&skin);
+    // With one normal everywhere and no perspective, the whole face has one colour.
+    let (fa, fb) = render(&mut r, mesh.with_normals(&flat));
+    assert_eq!(fa, fb);
+    // Computed normals follow the sphere: the two sides are lit differently.
+    let (ca, cb) = render(&mut r, mesh);
+    assert!(diff(ca, cb) > 30, "{ca:?} vs {cb:?}");
+}
