@@ -3,7 +3,7 @@
 //! # Grammar
 //!
 //! A score is terms joined by `+`. A term is `[L|R|U][AU]number[A-E]` — side prefix, optional
-//! `AU`, the code, intensity letter — or an emotion prototype name such as `surprise`, which
+//! `AU` (spaces may follow it: `AU 12`), the code, intensity letter — or an emotion prototype name such as `surprise`, which
 //! stands for its action units (see [`crate::Emotion`]). Letters may be in either case and
 //! whitespace around `+` and at the ends is ignored; inside a term it is an error.
 //!
@@ -337,6 +337,10 @@ fn parse_term(term: &str, offset: usize) -> Result<Vec<AuScore>, NotationError> 
     }
     if starts_au(i) {
         i += 2;
+        // "AU 12" is common in prose; allow spaces between "AU" and the number.
+        while bytes.get(i) == Some(&b' ') {
+            i += 1;
+        }
     }
     let digits_start = i;
     while bytes.get(i).is_some_and(u8::is_ascii_digit) {
@@ -416,6 +420,7 @@ mod tests {
         assert_eq!(canon(" 6+4 "), "4+6");
         assert_eq!(canon("r12+l12c"), "L12C+R12");
         assert_eq!(canon("AU12C+au6"), "6+12C");
+        assert_eq!(canon("AU 12 + LAU4"), "L4+12");
         assert_eq!(canon("U14"), "U14");
         for s in ["R1+2B+4C+L12E", "1+2+5B+26", "4+6"] {
             assert_eq!(canon(&canon(s)), canon(s));

@@ -46,6 +46,7 @@ use crate::intensities::AuIntensities;
 use crate::intensity::{Intensity, IntensityScale};
 use crate::json;
 use crate::muscle::Laterality;
+use crate::notation::AuSet;
 use crate::status::{MuscleStatus, RigidStatus};
 use crate::table::MuscleTable;
 
@@ -326,6 +327,30 @@ impl Timeline {
         self.events.push(event);
     }
 
+    /// Adds one event per score of a set, all with the same times (a whole expression at once).
+    /// Letters become [`Peak::Letter`]; unlettered scores peak at the scale's `unscored` value.
+    pub fn push_au_set(&mut self, set: &AuSet, scale: &IntensityScale, times: [f64; 4]) -> Result<(), TimelineError> {
+        let [onset, apex_start, apex_end, offset] = times;
+        let mut events = Vec::with_capacity(set.len());
+        for s in set {
+            let peak = match s.intensity {
+                Some(letter) => Peak::Letter(letter),
+                None => Peak::Value(scale.unscored),
+            };
+            events.push(Event::new(
+                s.au,
+                s.laterality,
+                peak,
+                onset,
+                apex_start,
+                apex_end,
+                offset,
+            )?);
+        }
+        self.events.extend(events);
+        Ok(())
+    }
+
     /// Adds a track.
     pub fn push_track(&mut self, track: Track) {
         self.tracks.push(track);
@@ -558,6 +583,19 @@ mod tests {
         tl.push_event(event(12, 1.0, [0.0, 1.0, 2.0, 3.0]));
         let (m, _) = tl.sample_status(1.5, &MuscleTable::default(), &IntensityScale::default());
         assert_eq!(m.get(crate::Muscle::ZygomaticusMajor, crate::Side::Left), 1.0);
+    }
+
+    #[test]
+    fn a_whole_expression_can_be_scheduled_at_once() {
+        let mut tl = Timeline::new();
+        let s = IntensityScale::default();
+        let set = AuSet::parse("surprise").expect("valid");
+        tl.push_au_set(&set, &s, [0.0, 0.5, 1.0, 1.5]).expect("valid times");
+        assert_eq!(tl.events.len(), 4);
+        let at_apex = tl.sample(0.75, &s).to_au_set(&s).expect("valid");
+        assert_eq!(at_apex.to_string(), "1C+2C+5B+26C");
+        assert!(tl.push_au_set(&set, &s, [1.0, 0.5, 1.0, 1.5]).is_err());
+        assert_eq!(tl.events.len(), 4);
     }
 
     #[test]
