@@ -418,7 +418,7 @@ impl Timeline {
         }
         for (k, item) in array(top.get("events"), "events")?.iter().enumerate() {
             let path = format!("events[{k}]");
-            check_au_field(&path, item)?;
+            check_fields(&path, item, EVENT_FIELDS, EVENT_REQUIRED)?;
             let event: Event = json::from_value(DOC, &path, item)?;
             event
                 .check()
@@ -427,7 +427,7 @@ impl Timeline {
         }
         for (k, item) in array(top.get("tracks"), "tracks")?.iter().enumerate() {
             let path = format!("tracks[{k}]");
-            check_au_field(&path, item)?;
+            check_fields(&path, item, TRACK_FIELDS, TRACK_REQUIRED)?;
             let track: Track = json::from_value(DOC, &path, item)?;
             track
                 .check()
@@ -460,16 +460,65 @@ fn array<'a>(value: Option<&'a Value>, path: &str) -> Result<&'a [Value], JsonEr
     }
 }
 
-/// Gives an unknown code its own path (`events[2].au`) rather than serde's message on the event.
-fn check_au_field(path: &str, item: &Value) -> Result<(), JsonError> {
-    if let Some(au) = item.get("au") {
-        let known = au.as_u64().and_then(|n| u8::try_from(n).ok()).and_then(ActionUnit::new);
-        if known.is_none() {
-            return Err(json::field(
-                DOC,
-                &json::join(path, "au"),
-                "not a FACS action unit number",
-            ));
+const EVENT_FIELDS: &[&str] = &[
+    "au",
+    "side",
+    "peak",
+    "onset",
+    "apex_start",
+    "apex_end",
+    "offset",
+    "ease_in",
+    "ease_out",
+];
+const EVENT_REQUIRED: &[&str] = &["au", "peak", "onset", "apex_start", "apex_end", "offset"];
+const TRACK_FIELDS: &[&str] = &["au", "side", "times", "values"];
+const TRACK_REQUIRED: &[&str] = &["au", "times", "values"];
+
+/// Checks each field of an event or track on its own, so an error names the exact field
+/// (`events[2].side`) rather than the whole event.
+fn check_fields(path: &str, item: &Value, allowed: &[&str], required: &[&str]) -> Result<(), JsonError> {
+    let map = json::object(DOC, path, item)?;
+    json::deny_unknown(DOC, path, map, allowed)?;
+    if let Some(missing) = required.iter().find(|k| !map.contains_key(**k)) {
+        return Err(json::field(DOC, &json::join(path, missing), "missing field"));
+    }
+    for (key, value) in map {
+        let at = json::join(path, key);
+        match key.as_str() {
+            "au" => {
+                let known = value
+                    .as_u64()
+                    .and_then(|n| u8::try_from(n).ok())
+                    .and_then(ActionUnit::new);
+                if known.is_none() {
+                    return Err(json::field(DOC, &at, "not a FACS action unit number"));
+                }
+            }
+            "side" => {
+                json::from_value::<Laterality>(DOC, &at, value)?;
+            }
+            "peak" => {
+                if json::from_value::<Peak>(DOC, &at, value).is_err() {
+                    return Err(json::field(
+                        DOC,
+                        &at,
+                        "expected a letter \"A\"-\"E\" or a number in [0, 1]",
+                    ));
+                }
+            }
+            "ease_in" | "ease_out" => {
+                json::from_value::<Ease>(DOC, &at, value)?;
+            }
+            "times" => {
+                json::from_value::<Vec<f64>>(DOC, &at, value)?;
+            }
+            "values" => {
+                json::from_value::<Vec<f32>>(DOC, &at, value)?;
+            }
+            _ => {
+                json::from_value::<f64>(DOC, &at, value)?;
+            }
         }
     }
     Ok(())
@@ -615,8 +664,18 @@ mod tests {
         let times = r#""onset": 0, "apex_start": 1, "apex_end": 2, "offset": 3"#;
         let cases = [
             (ev(r#""onset": 0, "apex_start": 1, "apex_end": 0.5, "offset": 3"#), "events[0].apex_end"),
-            (ev(&format!(r#"{times}, "ease_in": "bounce""#)), "events[0]"),
-            (ev(&format!(r#"{times}, "colour": 1"#)), "events[0]"),
+            (ev(&format!(r#"{times}, "ease_in": "bounce""#)), "events[0].ease_in"),
+            (ev(&format!(r#"{times}, "colour": 1"#)), "events[0].colour"),
+            (ev(&format!(r#"{times}, "side": "up""#)), "events[0].side"),
+            (ev(r#""onset": 0, "apex_start": 1, "apex_end": 2"#), "events[0].offset"),
+            (ev(r#""onset": "soon", "apex_start": 1, "apex_end": 2, "offset": 3"#), "events[0].onset"),
+            (
+                r#"{"events": [{"au": 12, "peak": "F", "onset": 0, "apex_start": 1, "apex_end": 2, "offset": 3}]}"#
+                    .to_string(),
+                "events[0].peak",
+            ),
+            (r#"{"tracks": [{"au": 6, "times": [0, "x"], "values": [0.5, 0.5]}]}"#.to_string(), "tracks[0].times"),
+            (r#"{"events": [3]}"#.to_string(), "events[0]"),
             (ev(r#""onset": -1, "apex_start": 1, "apex_end": 2, "offset": 3"#), "events[0].onset"),
             (
                 r#"{"events": [{"au": 3, "peak": "C", "onset": 0, "apex_start": 1, "apex_end": 2, "offset": 3}]}"#
