@@ -238,6 +238,19 @@ fn flag(field: &str) -> Option<bool> {
 
 impl OpenFaceRecording {
     /// Reads a CSV, stopping at the first unreadable row.
+    ///
+    /// ```
+    /// use facs::{IntensityScale, OpenFaceRecording};
+    ///
+    /// let csv = "frame, face_id, timestamp, confidence, success, AU12_r, AU28_c\n\
+    ///            1, 0, 0.000, 0.98, 1, 0.00, 0.00\n\
+    ///            2, 0, 0.033, 0.98, 1, 3.00, 1.00\n";
+    /// let recording = OpenFaceRecording::from_csv_str(csv)?;
+    /// assert_eq!(recording.frames.len(), 2);
+    /// let timeline = recording.to_timeline(&IntensityScale::default());
+    /// assert_eq!(timeline.tracks.len(), 2);
+    /// # Ok::<(), facs::OpenFaceError>(())
+    /// ```
     pub fn from_csv_str(text: &str) -> Result<OpenFaceRecording, OpenFaceError> {
         let (recording, mut errors) = Self::read(text, true)?;
         match errors.pop() {

@@ -52,6 +52,18 @@ pub fn muscle_status_csv_header() -> String {
 /// either side sets it, and both sides read the same value.
 ///
 /// Serialises as a map from [`Channel::name`] to activation; channels missing when reading are 0.
+///
+/// ```
+/// use facs::{Muscle, MuscleStatus, Side, muscle_status_csv_header};
+///
+/// let mut status = MuscleStatus::new();
+/// status.set(Muscle::ZygomaticusMajor, Side::Left, 0.6);
+/// let header = muscle_status_csv_header();
+/// let row = status.csv_row();
+/// assert_eq!(header.split(',').count(), row.split(',').count());
+/// assert_eq!(MuscleStatus::from_csv_row(&row)?, status);
+/// # Ok::<(), facs::StatusError>(())
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "BTreeMap<String, f32>", into = "BTreeMap<String, f32>")]
 pub struct MuscleStatus {

@@ -296,6 +296,19 @@ impl Track {
 }
 
 /// Events and tracks over time. See the module docs for sampling and the JSON format.
+///
+/// ```
+/// use facs::{ActionUnit, IntensityScale, Laterality, Timeline};
+///
+/// let json = r#"{"events": [{"au": 12, "peak": "E",
+///     "onset": 0.0, "apex_start": 0.5, "apex_end": 1.5, "offset": 2.0}]}"#;
+/// let timeline = Timeline::from_json_str(json)?;
+/// let scale = IntensityScale::default();
+/// let smile = ActionUnit::new(12).unwrap();
+/// assert_eq!(timeline.sample(1.0, &scale).get(smile, Laterality::Both), 1.0);
+/// assert_eq!(timeline.frame_times(25.0).count(), 51);
+/// # Ok::<(), facs::JsonError>(())
+/// ```
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Timeline {
     /// Format version, 1.
