@@ -1,0 +1,116 @@
+//! Typed errors of the tension net: what went wrong and where (which point, arc, muscle or sweep).
+
+use thiserror::Error;
+
+/// An error while building a [`crate::TensionNet`] or changing its inputs.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum NetError {
+    /// A point index that the net does not have.
+    #[error("{what}: point {index} does not exist (the net has {count} points)")]
+    PointOutOfRange {
+        /// What referred to the point (an arc, a fiber, a rigid body, ...).
+        what: &'static str,
+        /// The offending index.
+        index: u32,
+        /// How many points the net has.
+        count: usize,
+    },
+    /// A coordinate, force or parameter that is NaN or infinite.
+    #[error("{what} {index} is not finite ({value})")]
+    NotFinite {
+        /// Which quantity (e.g. "position of point", "external force on point").
+        what: &'static str,
+        /// The index of the point, arc or muscle it belongs to.
+        index: usize,
+        /// The offending value.
+        value: f32,
+    },
+    /// An arc that joins a point to itself or has no length.
+    #[error("arc {index} ({a} - {b}) is degenerate: {why}")]
+    DegenerateArc {
+        /// Arc index, in the order arcs were added.
+        index: usize,
+        /// First end.
+        a: u32,
+        /// Second end.
+        b: u32,
+        /// Why it is rejected.
+        why: &'static str,
+    },
+    /// A spring law with parameters outside their valid range.
+    #[error("spring law {index}: {why}")]
+    InvalidSpringLaw {
+        /// Law index.
+        index: usize,
+        /// What is wrong.
+        why: &'static str,
+    },
+    /// A muscle or fiber that cannot work as given.
+    #[error("muscle {muscle} ({name}): {why}")]
+    InvalidMuscle {
+        /// Muscle index.
+        muscle: usize,
+        /// Muscle name.
+        name: String,
+        /// What is wrong.
+        why: String,
+    },
+    /// An activation that is NaN or outside [0, 1].
+    #[error("activation of muscle {muscle} ({name}) must be in [0, 1], got {value}")]
+    ActivationOutOfRange {
+        /// Muscle index.
+        muscle: usize,
+        /// Muscle name.
+        name: String,
+        /// The offending value.
+        value: f32,
+    },
+    /// A muscle or rigid-body id the net does not have.
+    #[error("{what} {index} does not exist (the net has {count})")]
+    UnknownId {
+        /// "muscle" or "rigid body".
+        what: &'static str,
+        /// The offending id.
+        index: usize,
+        /// How many exist.
+        count: usize,
+    },
+    /// A point that is constrained in two incompatible ways.
+    #[error("point {index}: {why}")]
+    InvalidPoint {
+        /// Point index.
+        index: u32,
+        /// What is wrong.
+        why: &'static str,
+    },
+}
+
+/// An error while solving: the state could not be advanced to a valid frame.
+///
+/// On any of these the solver keeps the last valid positions: no NaN is ever handed out as positions.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SolveError {
+    /// A non-finite value appeared during a sweep (a force or position became NaN or infinite).
+    #[error("sweep {sweep}: the {what} of point {point} became non-finite")]
+    NonFinite {
+        /// Sweep number within this solve (0-based).
+        sweep: u32,
+        /// First point where it was seen.
+        point: u32,
+        /// "force" or "position".
+        what: &'static str,
+    },
+    /// The moves grew instead of shrinking: the iteration is diverging.
+    #[error("sweep {sweep}: diverging (largest move {largest_move_cm} cm, {growth}x the first sweep's)")]
+    Diverged {
+        /// Sweep number within this solve.
+        sweep: u32,
+        /// The largest move of that sweep, in cm.
+        largest_move_cm: f32,
+        /// Its ratio to the first sweep's largest move.
+        growth: f32,
+    },
+    /// An input was rejected before solving.
+    #[error(transparent)]
+    Input(#[from] NetError),
+}

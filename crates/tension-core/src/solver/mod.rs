@@ -1,0 +1,602 @@
+//! The force-reflection solver: state, inputs (activations, forces, hinge angles) and the sweep loop.
+//!
+//! [`Solver`] owns a [`TensionNet`] and its changing state. [`Solver::solve`] repeats relaxation
+//! sweeps from the last state (a warm start) until the largest residual move falls below a tolerance
+//! relative to the mean arc length, or an iteration cap is hit (reported as not converged). The
+//! sweep itself is in [`cpu`] (the readable reference) and [`parallel`] (threads, SIMD-friendly loop),
+//! which compute the same sweep on the same layout; [`wave`] is the paper's one-pass reflection wave.
+
+pub mod cpu;
+pub mod parallel;
+pub mod wave;
+
+use crate::error::{NetError, SolveError};
+use crate::muscle::{MuscleKind, fiber_pull};
+use crate::net::{FloorRecord, NO_BODY, NO_FLOOR, TensionNet};
+use glam::Vec3;
+
+/// Which implementation runs the relaxation sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Backend {
+    /// The readable single-threaded reference path.
+    #[default]
+    Reference,
+    /// Multithreaded (rayon) sweep over 16-point slices, vectorised where the CPU allows.
+    Parallel,
+}
+
+/// How successive sweeps are combined.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Acceleration {
+    /// Plain Jacobi: every sweep moves each point by `gamma x F / K`.
+    None,
+    /// Chebyshev semi-iterative acceleration (Wang 2015): same fixed point, far fewer sweeps.
+    Chebyshev {
+        /// Spectral radius of the plain iteration; `None` estimates it from the first `delay` sweeps.
+        rho: Option<f32>,
+        /// Plain sweeps before acceleration starts (and after each restart).
+        delay: u32,
+    },
+}
+
+/// How the change of a muscle status is reflected across the net.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ReflectionMode {
+    /// Parallel relaxation sweeps until the residual is below tolerance (the default).
+    Relaxation,
+    /// The paper's literal reflection: one breadth-first pass outwards from the forced points, each
+    /// point moving once by its dl = df / k using its neighbours' newest positions.
+    OnePassWave,
+}
+
+/// Solver settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverConfig {
+    /// Converged when the largest residual move is below `tolerance x mean arc rest length`.
+    pub tolerance: f32,
+    /// Iteration cap per solve; hitting it is reported as not converged.
+    pub max_sweeps: u32,
+    /// Damping of each move, in (0, 1]: `gamma = 1` moves by exactly F / K.
+    pub gamma: f32,
+    /// Sweep acceleration.
+    pub acceleration: Acceleration,
+    /// Which sweep implementation to run.
+    pub backend: Backend,
+    /// Relaxation or the paper's one-pass wave.
+    pub mode: ReflectionMode,
+}
+
+impl Default for SolverConfig {
+    fn default() -> Self {
+        Self {
+            tolerance: 1.0e-4,
+            max_sweeps: 20_000,
+            gamma: 0.9,
+            acceleration: Acceleration::Chebyshev {
+                rho: Some(0.99),
+                delay: 10,
+            },
+            backend: Backend::Reference,
+            mode: ReflectionMode::Relaxation,
+        }
+    }
+}
+
+impl SolverConfig {
+    /// Plain Jacobi with `gamma = 1`: each sweep moves each point by exactly F / K.
+    pub fn plain() -> Self {
+        Self {
+            gamma: 1.0,
+            acceleration: Acceleration::None,
+            ..Self::default()
+        }
+    }
+}
+
+/// What one solve did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveReport {
+    /// Whether the residual fell below tolerance (false: the sweep cap was hit first).
+    pub converged: bool,
+    /// Sweeps run.
+    pub sweeps: u32,
+    /// Largest residual move of the last sweep, relative to the mean arc rest length.
+    pub residual: f32,
+    /// Largest move of the last sweep, cm.
+    pub largest_move_cm: f32,
+}
+
+/// Inputs of one sweep (the state it reads).
+#[derive(Debug, Clone, Copy)]
+pub struct SweepInput<'a> {
+    /// Positions now.
+    pub x: &'a [[f32; 4]],
+    /// Positions one sweep ago (for Chebyshev).
+    pub prev: &'a [[f32; 4]],
+    /// External force per point (muscle pulls and applied forces).
+    pub ext: &'a [[f32; 4]],
+    /// Bone floor per point, normals turned with their rigid bodies.
+    pub floors: &'a [FloorRecord],
+    /// Damping.
+    pub gamma: f32,
+    /// Chebyshev weight of this sweep (1 = no acceleration).
+    pub omega: f32,
+}
+
+/// Reductions over one sweep.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SweepStats {
+    /// Largest residual move (plain projected F / K), cm.
+    pub residual_max: f32,
+    /// Sum of squared residual moves, cm^2 (for the spectral-radius estimate).
+    pub residual_sq: f64,
+    /// Largest actual move, cm.
+    pub move_max: f32,
+    /// First point whose new position is not finite.
+    pub non_finite: Option<u32>,
+}
+
+impl SweepStats {
+    #[inline]
+    pub(crate) fn record(&mut self, i: u32, new: Vec3, residual: f32, old: Vec3) {
+        if !new.is_finite() || !residual.is_finite() {
+            if self.non_finite.is_none_or(|p| i < p) {
+                self.non_finite = Some(i);
+            }
+            return;
+        }
+        self.residual_max = self.residual_max.max(residual);
+        self.residual_sq += (residual as f64) * (residual as f64);
+        self.move_max = self.move_max.max((new - old).length());
+    }
+
+    pub(crate) fn merge(mut self, o: SweepStats) -> SweepStats {
+        self.residual_max = self.residual_max.max(o.residual_max);
+        self.residual_sq += o.residual_sq;
+        self.move_max = self.move_max.max(o.move_max);
+        self.non_finite = match (self.non_finite, o.non_finite) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
+        self
+    }
+}
+
+/// Projects `p` onto the allowed side of its bone floor (flesh flows over bone, not through it).
+#[inline]
+pub fn project_floor(p: Vec3, floor: &FloorRecord, x: &[[f32; 4]]) -> Vec3 {
+    if floor.anchor == NO_FLOOR {
+        return p;
+    }
+    let n = Vec3::from_array(floor.normal);
+    let depth = (p - Vec3::from_slice(&x[floor.anchor as usize])).dot(n);
+    if depth < 0.0 { p - n * depth } else { p }
+}
+
+/// The tension net in motion: positions, muscle activations, applied forces and hinge angles.
+#[derive(Debug, Clone)]
+pub struct Solver {
+    net: TensionNet,
+    config: SolverConfig,
+    x: Vec<[f32; 4]>,
+    prev: Vec<[f32; 4]>,
+    out: Vec<[f32; 4]>,
+    ext: Vec<[f32; 4]>,
+    floors: Vec<FloorRecord>,
+    activations: Vec<f32>,
+    hinge_angles: Vec<f32>,
+    applied: Vec<(u32, Vec3)>,
+    forced: Vec<u32>,
+    pool: Option<std::sync::Arc<rayon::ThreadPool>>,
+}
+
+impl Solver {
+    /// A solver at the net's rest state, all muscles relaxed.
+    pub fn new(net: TensionNet, config: SolverConfig) -> Self {
+        let x: Vec<[f32; 4]> = net.rest_positions.iter().map(|p| [p.x, p.y, p.z, 0.0]).collect();
+        let n = x.len();
+        let floors = net.floors.clone();
+        let activations = vec![0.0; net.muscles.len()];
+        let hinge_angles = net.bodies.iter().map(|b| b.hinge.angle_rad).collect();
+        let mut s = Self {
+            prev: x.clone(),
+            out: x.clone(),
+            x,
+            ext: vec![[0.0; 4]; n],
+            floors,
+            activations,
+            hinge_angles,
+            applied: Vec::new(),
+            forced: Vec::new(),
+            net,
+            config,
+            pool: None,
+        };
+        s.apply_rigid_bodies();
+        s
+    }
+
+    /// Runs the parallel backend on this thread pool instead of rayon's global one.
+    pub fn with_thread_pool(mut self, pool: std::sync::Arc<rayon::ThreadPool>) -> Self {
+        self.pool = Some(pool);
+        self
+    }
+
+    /// The net being solved.
+    pub fn net(&self) -> &TensionNet {
+        &self.net
+    }
+    /// The settings.
+    pub fn config(&self) -> &SolverConfig {
+        &self.config
+    }
+    /// Changes the settings (the state is kept).
+    pub fn set_config(&mut self, config: SolverConfig) {
+        self.config = config;
+    }
+    /// Positions now, as `[x, y, z, 0]` records (the layout the GPU path shares).
+    pub fn positions(&self) -> &[[f32; 4]] {
+        &self.x
+    }
+    /// Position of one point now, cm.
+    pub fn position(&self, point: u32) -> Vec3 {
+        Vec3::from_slice(&self.x[point as usize])
+    }
+    /// Bone floors now (normals turned with their bodies).
+    pub fn floors(&self) -> &[FloorRecord] {
+        &self.floors
+    }
+    /// Activation of each muscle.
+    pub fn activations(&self) -> &[f32] {
+        &self.activations
+    }
+    /// Angle of each rigid body's hinge, radians.
+    pub fn hinge_angles(&self) -> &[f32] {
+        &self.hinge_angles
+    }
+
+    /// Sets a muscle's activation; NaN or outside [0, 1] is an error and changes nothing.
+    pub fn set_activation(&mut self, muscle: u32, activation: f32) -> Result<(), NetError> {
+        let m = self.net.muscles.get(muscle as usize).ok_or(NetError::UnknownId {
+            what: "muscle",
+            index: muscle as usize,
+            count: self.net.muscles.len(),
+        })?;
+        if !(0.0..=1.0).contains(&activation) {
+            return Err(NetError::ActivationOutOfRange {
+                muscle: muscle as usize,
+                name: m.name.clone(),
+                value: activation,
+            });
+        }
+        self.activations[muscle as usize] = activation;
+        Ok(())
+    }
+
+    /// Sets every muscle's activation at once; checked before anything changes.
+    pub fn set_activations(&mut self, activations: &[f32]) -> Result<(), NetError> {
+        if activations.len() != self.activations.len() {
+            return Err(NetError::UnknownId {
+                what: "muscle",
+                index: activations.len(),
+                count: self.activations.len(),
+            });
+        }
+        for (m, &a) in activations.iter().enumerate() {
+            if !(0.0..=1.0).contains(&a) {
+                return Err(NetError::ActivationOutOfRange {
+                    muscle: m,
+                    name: self.net.muscles[m].name.clone(),
+                    value: a,
+                });
+            }
+        }
+        self.activations.copy_from_slice(activations);
+        Ok(())
+    }
+
+    /// Applies an external force (force units) to a free point, replacing any earlier one there.
+    /// A non-finite force is an error and changes nothing.
+    pub fn set_external_force(&mut self, point: u32, force: Vec3) -> Result<(), NetError> {
+        if point as usize >= self.x.len() {
+            return Err(NetError::PointOutOfRange {
+                what: "external force",
+                index: point,
+                count: self.x.len(),
+            });
+        }
+        if let Some(value) = [force.x, force.y, force.z].into_iter().find(|v| !v.is_finite()) {
+            return Err(NetError::NotFinite {
+                what: "external force on point",
+                index: point as usize,
+                value,
+            });
+        }
+        self.applied.retain(|(p, _)| *p != point);
+        if force != Vec3::ZERO {
+            self.applied.push((point, force));
+            self.applied.sort_by_key(|a| a.0);
+        }
+        Ok(())
+    }
+
+    /// Removes every applied external force.
+    pub fn clear_external_forces(&mut self) {
+        self.applied.clear();
+    }
+
+    /// Turns rigid body `body`'s hinge to `angle_rad` from rest, moving its bone points and the
+    /// floors anchored on them. Flesh follows in the next solve.
+    pub fn set_hinge_angle(&mut self, body: u32, angle_rad: f32) -> Result<(), NetError> {
+        if body as usize >= self.hinge_angles.len() {
+            return Err(NetError::UnknownId {
+                what: "rigid body",
+                index: body as usize,
+                count: self.hinge_angles.len(),
+            });
+        }
+        if !angle_rad.is_finite() {
+            return Err(NetError::NotFinite {
+                what: "hinge angle of body",
+                index: body as usize,
+                value: angle_rad,
+            });
+        }
+        self.hinge_angles[body as usize] = angle_rad;
+        self.apply_rigid_bodies();
+        Ok(())
+    }
+
+    fn apply_rigid_bodies(&mut self) {
+        for (b, body) in self.net.bodies.iter().enumerate() {
+            let hinge = crate::rigid::Hinge {
+                angle_rad: self.hinge_angles[b],
+                ..body.hinge
+            };
+            for &p in &body.points {
+                let q = hinge.transform(self.net.rest_positions[p as usize]);
+                self.x[p as usize] = [q.x, q.y, q.z, 0.0];
+                self.prev[p as usize] = self.x[p as usize];
+            }
+        }
+        let rotations: Vec<glam::Quat> = self
+            .net
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(b, body)| {
+                crate::rigid::Hinge {
+                    angle_rad: self.hinge_angles[b],
+                    ..body.hinge
+                }
+                .rotation()
+            })
+            .collect();
+        for (f, rest) in self.floors.iter_mut().zip(&self.net.floors) {
+            if rest.anchor == NO_FLOOR {
+                continue;
+            }
+            let body = self.net.body_of_point[rest.anchor as usize];
+            if body != NO_BODY {
+                f.normal = (rotations[body as usize] * Vec3::from_array(rest.normal)).to_array();
+            }
+        }
+    }
+
+    /// Recomputes the external force of every forced point: applied forces plus fiber pulls.
+    fn update_external_forces(&mut self) {
+        for &p in &self.forced {
+            self.ext[p as usize] = [0.0; 4];
+        }
+        self.forced.clear();
+        for (m, muscle) in self.net.muscles.iter().enumerate() {
+            let force = self.activations[m] * muscle.max_force;
+            if force == 0.0 {
+                continue;
+            }
+            let normal = match muscle.kind {
+                MuscleKind::Linear => Vec3::ZERO,
+                MuscleKind::Sphincter { normal } => normal,
+            };
+            for (f, fiber) in muscle.fibers.iter().enumerate() {
+                let mp = Vec3::from_slice(&self.x[fiber.muscle_point as usize]);
+                let anchor = Vec3::from_slice(&self.x[fiber.anchor as usize]);
+                let pull = fiber_pull(mp, anchor, force, self.net.fiber_taper[m][f], normal);
+                let e = &mut self.ext[fiber.muscle_point as usize];
+                e[0] += pull.x;
+                e[1] += pull.y;
+                e[2] += pull.z;
+                self.forced.push(fiber.muscle_point);
+            }
+        }
+        for &(p, f) in &self.applied {
+            let e = &mut self.ext[p as usize];
+            e[0] += f.x;
+            e[1] += f.y;
+            e[2] += f.z;
+            self.forced.push(p);
+        }
+    }
+
+    /// External force on each point at the current state (fiber pulls plus applied forces).
+    pub fn external_forces(&mut self) -> &[[f32; 4]] {
+        self.update_external_forces();
+        &self.ext
+    }
+
+    /// Largest residual move at the current state (plain projected F / K), relative to the mean arc length.
+    pub fn residual(&mut self) -> f32 {
+        self.update_external_forces();
+        let input = SweepInput {
+            x: &self.x,
+            prev: &self.x,
+            ext: &self.ext,
+            floors: &self.floors,
+            gamma: 1.0,
+            omega: 1.0,
+        };
+        let stats = match self.config.backend {
+            Backend::Reference => cpu::sweep(&self.net, &input, &mut self.out),
+            Backend::Parallel => parallel::sweep(&self.net, &input, &mut self.out, self.pool.as_deref()),
+        };
+        stats.residual_max / self.net.mean_rest_len
+    }
+
+    /// One relaxation sweep with Chebyshev weight `omega` (1 for none). On a non-finite result the
+    /// state is left as it was.
+    pub fn sweep_with(&mut self, omega: f32, sweep_no: u32) -> Result<SweepStats, SolveError> {
+        self.update_external_forces();
+        if let Some(p) = self
+            .forced
+            .iter()
+            .copied()
+            .find(|&p| !Vec3::from_slice(&self.ext[p as usize]).is_finite())
+        {
+            return Err(SolveError::NonFinite {
+                sweep: sweep_no,
+                point: p,
+                what: "force",
+            });
+        }
+        let input = SweepInput {
+            x: &self.x,
+            prev: &self.prev,
+            ext: &self.ext,
+            floors: &self.floors,
+            gamma: self.config.gamma,
+            omega,
+        };
+        let stats = match self.config.backend {
+            Backend::Reference => cpu::sweep(&self.net, &input, &mut self.out),
+            Backend::Parallel => parallel::sweep(&self.net, &input, &mut self.out, self.pool.as_deref()),
+        };
+        if let Some(point) = stats.non_finite {
+            return Err(SolveError::NonFinite {
+                sweep: sweep_no,
+                point,
+                what: "position",
+            });
+        }
+        // Rotate buffers: prev <- x <- out.
+        std::mem::swap(&mut self.prev, &mut self.x);
+        std::mem::swap(&mut self.x, &mut self.out);
+        Ok(stats)
+    }
+
+    /// One plain sweep (no acceleration). Returns its statistics.
+    pub fn sweep(&mut self) -> Result<SweepStats, SolveError> {
+        let s = self.sweep_with(1.0, 0)?;
+        self.prev.copy_from_slice(&self.x);
+        Ok(s)
+    }
+
+    /// Relaxes from the current state until converged or the sweep cap (warm start).
+    pub fn solve(&mut self) -> Result<SolveReport, SolveError> {
+        self.solve_for(self.config.max_sweeps)
+    }
+
+    /// Relaxes for at most `max_sweeps` sweeps (still stopping early when converged).
+    pub fn solve_for(&mut self, max_sweeps: u32) -> Result<SolveReport, SolveError> {
+        if self.config.mode == ReflectionMode::OnePassWave {
+            return wave::one_pass(self);
+        }
+        let tol_cm = self.config.tolerance * self.net.mean_rest_len;
+        let (mut rho, delay) = match self.config.acceleration {
+            Acceleration::None => (None, u32::MAX),
+            Acceleration::Chebyshev { rho, delay } => (rho, delay.max(2)),
+        };
+        let auto_rho = rho.is_none();
+        self.prev.copy_from_slice(&self.x);
+        let mut omega = 1.0f32;
+        let mut since_restart = 0u32;
+        let mut first_residual = None;
+        let mut last_norm = 0.0f64;
+        let mut last_residual = f32::INFINITY;
+        let mut report = SolveReport {
+            converged: false,
+            sweeps: 0,
+            residual: f32::INFINITY,
+            largest_move_cm: 0.0,
+        };
+        for sweep in 0..max_sweeps {
+            let accelerating = since_restart >= delay && rho.is_some();
+            if accelerating {
+                let r2 = rho.unwrap_or(0.0).powi(2);
+                omega = if since_restart == delay {
+                    2.0 / (2.0 - r2)
+                } else {
+                    4.0 / (4.0 - r2 * omega)
+                };
+            } else {
+                omega = 1.0;
+            }
+            let stats = self.sweep_with(omega, sweep)?;
+            report.sweeps = sweep + 1;
+            report.residual = stats.residual_max / self.net.mean_rest_len;
+            report.largest_move_cm = stats.move_max;
+            let first = *first_residual.get_or_insert(stats.residual_max.max(f32::MIN_POSITIVE));
+            if stats.residual_max <= tol_cm {
+                report.converged = true;
+                return Ok(report);
+            }
+            let growth = stats.residual_max / first;
+            if growth > 1.0e4 && stats.residual_max > self.net.mean_rest_len {
+                return Err(SolveError::Diverged {
+                    sweep,
+                    largest_move_cm: stats.move_max,
+                    growth,
+                });
+            }
+            let norm = stats.residual_sq.sqrt();
+            if !accelerating && auto_rho && since_restart + 1 == delay && last_norm > 0.0 {
+                rho = Some(((norm / last_norm) as f32).clamp(0.5, 0.9995));
+            }
+            if accelerating && stats.residual_max > 2.0 * last_residual {
+                // The estimate was too optimistic: restart with a larger spectral radius.
+                rho = rho.map(|r| 0.5 * (1.0 + r));
+                since_restart = 0;
+                self.prev.copy_from_slice(&self.x);
+            } else {
+                since_restart += 1;
+            }
+            last_norm = norm;
+            last_residual = stats.residual_max;
+        }
+        Ok(report)
+    }
+
+    /// Overwrites the free points' positions (e.g. to restore a saved frame). Checked for NaN first.
+    pub fn set_positions(&mut self, positions: &[Vec3]) -> Result<(), NetError> {
+        if positions.len() != self.x.len() {
+            return Err(NetError::PointOutOfRange {
+                what: "positions",
+                index: positions.len() as u32,
+                count: self.x.len(),
+            });
+        }
+        if let Some((i, p)) = positions.iter().enumerate().find(|(_, p)| !p.is_finite()) {
+            return Err(NetError::NotFinite {
+                what: "position of point",
+                index: i,
+                value: p.x + p.y + p.z,
+            });
+        }
+        for (i, p) in positions.iter().enumerate() {
+            if self.net.kinds[i].is_free() {
+                self.x[i] = [p.x, p.y, p.z, 0.0];
+            }
+        }
+        self.prev.copy_from_slice(&self.x);
+        Ok(())
+    }
+
+    pub(crate) fn wave_parts(&mut self) -> (&TensionNet, &mut Vec<[f32; 4]>, &[[f32; 4]], &[FloorRecord], &[u32]) {
+        self.update_external_forces();
+        (&self.net, &mut self.x, &self.ext, &self.floors, &self.forced)
+    }
+
+    /// Bytes held by the solver's state arrays plus its net.
+    pub fn memory_bytes(&self) -> usize {
+        self.net.memory_bytes() + (self.x.len() * 4) * 16 + self.floors.len() * 16
+    }
+}

@@ -1,0 +1,148 @@
+//! The spring law of an arc: stiffness that grows with stretch, without bound near a limit stretch.
+//!
+//! This is what makes masking fall out of the physics: stretched skin has a large spring constant k,
+//! so the move df / k caused by any further force approaches zero, and no arc can pass its limit.
+
+use crate::error::NetError;
+use bytemuck::{Pod, Zeroable};
+
+/// A hardening spring law, shared by every arc that names it.
+///
+/// With rest length `L0`, current length `l`, strain `e = (l - L0) / L0` and limit strain
+/// `e_max = limit_stretch - 1`:
+///
+/// * in tension (`e >= 0`) the tension is `T = k0 (l - L0) / (1 - e / e_max)`, so the tangent
+///   stiffness `dT/dl = k0 / (1 - e / e_max)^2` equals `k0` at rest and grows without bound as the
+///   arc approaches `limit_stretch`;
+/// * in compression (`e < 0`) skin buckles rather than resists: `T = c k0 (l - L0)` with the
+///   `compression` factor `c` in (0, 1], stiffness `c k0`.
+///
+/// Strains at or beyond the limit are evaluated at `e_max (1 - 1e-4)`: the tension is then huge but
+/// finite, and the solver's stretch guard keeps arcs below the limit in the first place.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct SpringLaw {
+    /// Stiffness at rest, `k0`, in force units per cm.
+    pub stiffness: f32,
+    /// Length ratio `l / L0` at which the stiffness becomes unbounded; greater than 1.
+    pub limit_stretch: f32,
+    /// Factor in (0, 1] applied to the stiffness in compression.
+    pub compression: f32,
+    /// Padding so the record is 16 bytes in both Rust and WGSL.
+    pub _pad: f32,
+}
+
+/// Tension and tangent stiffness of an arc at one length.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ArcForce {
+    /// Tension along the arc (positive pulls the ends together), force units.
+    pub tension: f32,
+    /// Tangent stiffness dT/dl, force units per cm: the arc's spring constant now.
+    pub stiffness: f32,
+}
+
+/// How close to the limit strain the law is evaluated at most.
+pub const LIMIT_GUARD: f32 = 1.0e-4;
+
+impl SpringLaw {
+    /// A law with the given rest stiffness, limit stretch and compression factor.
+    pub fn new(stiffness: f32, limit_stretch: f32, compression: f32) -> Self {
+        Self {
+            stiffness,
+            limit_stretch,
+            compression,
+            _pad: 0.0,
+        }
+    }
+
+    /// Checks the parameters: finite, stiffness >= 0, limit stretch > 1, compression in (0, 1].
+    pub fn validate(&self, index: usize) -> Result<(), NetError> {
+        let bad = |why| Err(NetError::InvalidSpringLaw { index, why });
+        if !(self.stiffness.is_finite() && self.limit_stretch.is_finite() && self.compression.is_finite()) {
+            return bad("parameters must be finite");
+        }
+        if self.stiffness < 0.0 {
+            return bad("stiffness must not be negative");
+        }
+        if self.limit_stretch <= 1.0 {
+            return bad("limit stretch must be greater than 1");
+        }
+        if !(self.compression > 0.0 && self.compression <= 1.0) {
+            return bad("compression factor must be in (0, 1]");
+        }
+        Ok(())
+    }
+
+    /// Length at which the stiffness becomes unbounded, for an arc of rest length `rest_len`.
+    pub fn limit_length(&self, rest_len: f32) -> f32 {
+        rest_len * self.limit_stretch
+    }
+
+    /// Tension and tangent stiffness at length `len` for rest length `rest_len`.
+    #[inline]
+    pub fn eval(&self, len: f32, rest_len: f32) -> ArcForce {
+        let ext = len - rest_len;
+        if ext >= 0.0 {
+            let e_max = self.limit_stretch - 1.0;
+            let ratio = (ext / (rest_len * e_max)).min(1.0 - LIMIT_GUARD);
+            let soft = 1.0 / (1.0 - ratio);
+            ArcForce {
+                tension: self.stiffness * ext * soft,
+                stiffness: self.stiffness * soft * soft,
+            }
+        } else {
+            let k = self.stiffness * self.compression;
+            ArcForce {
+                tension: k * ext,
+                stiffness: k,
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stiffness_grows_with_stretch_and_is_unbounded_at_the_limit() {
+        let law = SpringLaw::new(2.0, 1.5, 0.2);
+        let rest = law.eval(1.0, 1.0);
+        assert_eq!(rest.tension, 0.0);
+        assert_eq!(rest.stiffness, 2.0);
+        let mut last = rest.stiffness;
+        for l in [1.1, 1.2, 1.3, 1.4, 1.45, 1.49, 1.499] {
+            let f = law.eval(l, 1.0);
+            assert!(f.stiffness > last, "stiffness must grow: {} at {l}", f.stiffness);
+            last = f.stiffness;
+        }
+        assert!(law.eval(1.4999, 1.0).stiffness > 1.0e6);
+    }
+
+    #[test]
+    fn tangent_stiffness_is_the_derivative_of_tension() {
+        let law = SpringLaw::new(3.0, 1.6, 0.5);
+        for l in [0.7f32, 0.95, 1.05, 1.2, 1.4] {
+            let h = 1.0e-3;
+            let num = (law.eval(l + h, 1.0).tension - law.eval(l - h, 1.0).tension) / (2.0 * h);
+            let k = law.eval(l, 1.0).stiffness;
+            assert!((num - k).abs() / k < 2.0e-2, "at {l}: numeric {num}, law {k}");
+        }
+    }
+
+    #[test]
+    fn compression_is_softer_than_tension() {
+        let law = SpringLaw::new(1.0, 1.5, 0.1);
+        assert!((law.eval(0.9, 1.0).tension + 0.01).abs() < 1e-6);
+        assert!(law.eval(0.9, 1.0).stiffness < law.eval(1.1, 1.0).stiffness);
+    }
+
+    #[test]
+    fn invalid_laws_are_rejected() {
+        assert!(SpringLaw::new(1.0, 1.0, 0.5).validate(0).is_err());
+        assert!(SpringLaw::new(f32::NAN, 1.5, 0.5).validate(0).is_err());
+        assert!(SpringLaw::new(-1.0, 1.5, 0.5).validate(0).is_err());
+        assert!(SpringLaw::new(1.0, 1.5, 0.0).validate(0).is_err());
+        assert!(SpringLaw::new(1.0, 1.5, 0.5).validate(0).is_ok());
+    }
+}

@@ -1,0 +1,553 @@
+//! Physical facts the solver must get right: equilibria, dl = df / k, reflection along arcs, masking,
+//! increments, the bone floor, hinges, determinism and errors.
+
+use glam::{Quat, Vec3};
+use tension_core::synthetic::{SheetSpec, sheet};
+use tension_core::*;
+
+fn law(k: f32, limit: f32) -> SpringLaw {
+    SpringLaw::new(k, limit, 0.2)
+}
+
+fn tight() -> SolverConfig {
+    SolverConfig {
+        tolerance: 1.0e-6,
+        ..SolverConfig::default()
+    }
+}
+
+/// Analytic strain of the hardening law under tension `f`: k0 L0 e / (1 - e / e_max) = f.
+fn analytic_strain(law: &SpringLaw, rest: f32, f: f32) -> f32 {
+    let e_max = law.limit_stretch - 1.0;
+    f / (law.stiffness * rest + f / e_max)
+}
+
+#[test]
+fn single_spring_reaches_its_analytic_equilibrium() {
+    let mut b = NetBuilder::new();
+    let l = b.add_law(law(2.0, 1.5)).unwrap();
+    let bone = b.add_point(Vec3::ZERO, PointKind::Bone).unwrap();
+    let p = b.add_point(Vec3::new(0.0, 1.0, 0.0), PointKind::Skin).unwrap();
+    b.add_arc(bone, p, l).unwrap();
+    let mut s = Solver::new(b.build().unwrap(), tight());
+    let f = 0.8;
+    s.set_external_force(p, Vec3::new(0.0, f, 0.0)).unwrap();
+    let r = s.solve().unwrap();
+    assert!(r.converged, "{r:?}");
+    let expect = 1.0 + analytic_strain(&law(2.0, 1.5), 1.0, f);
+    let got = s.position(p).y;
+    assert!((got - expect).abs() < 1.0e-5, "length {got}, analytic {expect}");
+    assert!(s.position(p).x.abs() < 1.0e-6);
+}
+
+#[test]
+fn chain_of_different_springs_reaches_its_analytic_equilibrium() {
+    // bone - a - b - c, each arc its own law; a force f on c puts tension f in every arc.
+    let laws = [law(1.0, 1.4), law(3.0, 1.8), law(0.5, 1.3)];
+    let mut b = NetBuilder::new();
+    let ids: Vec<_> = laws.iter().map(|&l| b.add_law(l).unwrap()).collect();
+    let mut prev = b.add_point(Vec3::ZERO, PointKind::Bone).unwrap();
+    let mut pts = Vec::new();
+    for (k, id) in ids.iter().enumerate() {
+        let p = b
+            .add_point(Vec3::new(k as f32 + 1.0, 0.0, 0.0), PointKind::Skin)
+            .unwrap();
+        b.add_arc(prev, p, *id).unwrap();
+        pts.push(p);
+        prev = p;
+    }
+    let mut s = Solver::new(b.build().unwrap(), tight());
+    let f = 0.3;
+    s.set_external_force(*pts.last().unwrap(), Vec3::new(f, 0.0, 0.0))
+        .unwrap();
+    assert!(s.solve().unwrap().converged);
+    let mut x = 0.0;
+    for (k, l) in laws.iter().enumerate() {
+        x += 1.0 + analytic_strain(l, 1.0, f);
+        let got = s.position(pts[k]).x;
+        assert!((got - x).abs() < 1.0e-4, "point {k}: {got} vs analytic {x}");
+    }
+}
+
+#[test]
+fn one_sweep_moves_a_point_by_exactly_df_over_k() {
+    // A skin point joined to four fixed bone points by arcs at rest: K is the sum of their k0.
+    let mut b = NetBuilder::new();
+    let ks = [1.0f32, 2.0, 0.5, 4.0];
+    let p = b.add_point(Vec3::ZERO, PointKind::Skin).unwrap();
+    for (k, dir) in ks.iter().zip([Vec3::X, -Vec3::X, Vec3::Y, -Vec3::Y]) {
+        let id = b.add_law(law(*k, 1.5)).unwrap();
+        let q = b.add_point(dir, PointKind::Bone).unwrap();
+        b.add_arc(p, q, id).unwrap();
+    }
+    let mut s = Solver::new(b.build().unwrap(), SolverConfig::plain());
+    let df = Vec3::new(0.03, -0.02, 0.05);
+    s.set_external_force(p, df).unwrap();
+    s.sweep().unwrap();
+    let expect = df / ks.iter().sum::<f32>();
+    let got = s.position(p);
+    assert!((got - expect).length() < 1.0e-7, "moved {got}, df/K = {expect}");
+}
+
+#[test]
+fn force_handed_on_along_an_arc_vanishes_when_the_move_is_at_90_degrees() {
+    let mut b = NetBuilder::new();
+    let l = b.add_law(law(1.0, 1.5)).unwrap();
+    let i = b.add_point(Vec3::ZERO, PointKind::Skin).unwrap();
+    let j = b.add_point(Vec3::X, PointKind::Skin).unwrap();
+    b.add_arc(i, j, l).unwrap();
+    let net = b.build().unwrap();
+    let force_on_j = |xi: Vec3| {
+        let x = [[xi.x, xi.y, xi.z, 0.0], [1.0, 0.0, 0.0, 0.0]];
+        solver::cpu::gather(&net, &x, Vec3::ZERO, j as usize).0
+    };
+    let d = 1.0e-2;
+    let along = force_on_j(Vec3::new(-d, 0.0, 0.0)).length();
+    let across = force_on_j(Vec3::new(0.0, d, 0.0)).length();
+    // Along the arc the neighbour receives k d; at 90 degrees only the second-order d^2 / 2 term.
+    let k_d = law(1.0, 1.5).eval(1.0 + d, 1.0).tension;
+    assert!((along - k_d).abs() < 1.0e-6, "along: {along}, k d = {k_d}");
+    assert!(across < 0.01 * along, "across: {across} vs along {along}");
+    let oblique = force_on_j(Vec3::new(-d * 0.5, d * 0.866, 0.0)).length();
+    assert!(
+        (oblique - 0.5 * d).abs() < 0.05 * d,
+        "at 60 degrees the cosine share: {oblique}"
+    );
+}
+
+fn centre_displacement(pre_stretch: f32, force: f32) -> (f32, f32) {
+    let mut spec = SheetSpec::new(15, 15);
+    spec.pre_stretch = pre_stretch;
+    spec.muscle = false;
+    let sh = sheet(&spec).unwrap();
+    let c = sh.centre();
+    let mut s = Solver::new(sh.net.clone(), tight());
+    s.solve().unwrap();
+    let before = s.position(c);
+    s.set_external_force(c, Vec3::new(force, 0.0, 0.0)).unwrap();
+    let r = s.solve_for(5000).unwrap();
+    // Under a huge force the last steps creep towards the limit; ordinary forces converge.
+    assert!(r.converged || force > 1.0, "{r:?}");
+    let max_stretch = max_arc_stretch_ratio(&s);
+    ((s.position(c) - before).length(), max_stretch)
+}
+
+/// Largest l / l_limit over all arcs.
+fn max_arc_stretch_ratio(s: &Solver) -> f32 {
+    let net = s.net();
+    let mut worst = 0.0f32;
+    for i in 0..net.point_count() {
+        for (j, rest, l) in net.row(i) {
+            let len = (s.position(i as u32) - s.position(j)).length();
+            worst = worst.max(len / net.laws()[l as usize].limit_length(rest));
+        }
+    }
+    worst
+}
+
+#[test]
+fn masking_stretched_skin_moves_less_and_no_arc_passes_its_limit() {
+    let (relaxed, _) = centre_displacement(1.0, 0.05);
+    let (stretched, _) = centre_displacement(1.25, 0.05);
+    assert!(
+        stretched < 0.7 * relaxed,
+        "pre-stretched skin moved {stretched}, relaxed {relaxed}"
+    );
+    let (_, worst) = centre_displacement(1.25, 1.0e4);
+    assert!(worst < 1.0, "an arc passed its limit stretch: l / l_limit = {worst}");
+}
+
+#[test]
+fn more_increments_converge_to_a_limit() {
+    let sh = sheet(&SheetSpec::new(20, 12)).unwrap();
+    let m = sh.muscle.unwrap();
+    let change = StatusChange::activations([(m, 1.0)]);
+    let mut exact = Solver::new(sh.net.clone(), tight());
+    exact
+        .apply_in_increments(&change, 1, IncrementPolicy::Converge, |_, _| {})
+        .unwrap();
+    let dist = |s: &Solver| {
+        s.positions()
+            .iter()
+            .zip(exact.positions())
+            .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
+            .fold(0.0, f32::max)
+    };
+    // A fixed relaxation budget per increment (a real-time frame): more increments, closer to equilibrium.
+    let mut errs = Vec::new();
+    for n in [1u32, 4, 16, 64] {
+        let mut s = Solver::new(sh.net.clone(), SolverConfig::plain());
+        let frames = s
+            .apply_in_increments(&change, n, IncrementPolicy::Sweeps(8), |_, _| {})
+            .unwrap();
+        assert_eq!(frames.len(), n as usize);
+        errs.push(dist(&s));
+    }
+    for w in errs.windows(2) {
+        assert!(w[1] < w[0], "errors must shrink with n: {errs:?}");
+    }
+    // Solved to equilibrium in every increment, the path does not matter: n = 1 and n = 16 agree.
+    let mut s16 = Solver::new(sh.net.clone(), tight());
+    s16.apply_in_increments(&change, 16, IncrementPolicy::Converge, |_, _| {})
+        .unwrap();
+    assert!(dist(&s16) < 1.0e-4, "converged increments differ by {}", dist(&s16));
+}
+
+#[test]
+fn every_increment_is_a_frame_between_start_and_target() {
+    let sh = sheet(&SheetSpec::new(16, 10)).unwrap();
+    let m = sh.muscle.unwrap();
+    let c = sh.centre();
+    let mut s = Solver::new(sh.net, SolverConfig::default());
+    let mut xs = Vec::new();
+    let mut acts = Vec::new();
+    s.apply_in_increments(
+        &StatusChange::activations([(m, 0.8)]),
+        4,
+        IncrementPolicy::Converge,
+        |inc, sv| {
+            assert!(inc.report.converged);
+            xs.push(sv.position(c).x);
+            acts.push(sv.activations()[m as usize]);
+        },
+    )
+    .unwrap();
+    assert_eq!(acts, vec![0.2, 0.4, 0.6, 0.8]);
+    assert!(
+        xs.windows(2).all(|w| w[1] > w[0]),
+        "the pull grows frame by frame: {xs:?}"
+    );
+}
+
+#[test]
+fn bone_floor_is_never_crossed_under_any_force() {
+    let mut spec = SheetSpec::new(12, 12);
+    spec.muscle = false;
+    let sh = sheet(&spec).unwrap();
+    let mut s = Solver::new(sh.net.clone(), SolverConfig::default());
+    // Push a patch straight down, hard, and one point sideways and down.
+    for ix in 3..9 {
+        for iy in 3..9 {
+            s.set_external_force(sh.skin(ix, iy), Vec3::new(0.0, 0.0, -50.0))
+                .unwrap();
+        }
+    }
+    s.set_external_force(sh.skin(1, 1), Vec3::new(5.0, 0.0, -1.0e3))
+        .unwrap();
+    for _ in 0..200 {
+        s.sweep_with(1.0, 0).unwrap();
+        for k in 0..(sh.nx * sh.ny) as u32 {
+            let depth = s.position(k).z - s.position(sh.bone_start + k).z;
+            assert!(depth >= -1.0e-6, "point {k} is {depth} cm under its bone");
+        }
+    }
+    // And flesh flows over the bone: the pushed points slid sideways rather than stopping dead.
+    assert!(s.position(sh.skin(1, 1)).x > s.net().rest_positions()[sh.skin(1, 1) as usize].x);
+}
+
+#[test]
+fn a_hinge_turns_its_points_rigidly_and_the_flesh_follows() {
+    let mut b = NetBuilder::new();
+    let l = b.add_law(law(1.0, 2.0)).unwrap();
+    let pts: Vec<u32> = [
+        Vec3::new(0.0, -1.0, 1.0),
+        Vec3::new(1.0, -2.0, 2.0),
+        Vec3::new(-1.0, -1.5, 3.0),
+    ]
+    .iter()
+    .map(|&p| b.add_point(p, PointKind::Bone).unwrap())
+    .collect();
+    let skin = b.add_point(Vec3::new(0.0, -1.0, 1.5), PointKind::Skin).unwrap();
+    b.add_arc(pts[0], skin, l).unwrap();
+    let hinge = Hinge {
+        pivot: Vec3::new(0.0, 0.0, 0.0),
+        axis: Vec3::X,
+        angle_rad: 0.0,
+    };
+    let body = b.add_rigid_body("jaw", hinge, pts.clone()).unwrap();
+    let net = b.build().unwrap();
+    let rest = net.rest_positions().to_vec();
+    let mut s = Solver::new(net, tight());
+    let angle = 0.3f32;
+    s.set_hinge_angle(body, angle).unwrap();
+    let rot = Quat::from_axis_angle(Vec3::X, angle);
+    for (a, &pa) in pts.iter().enumerate() {
+        assert!((s.position(pa) - rot * rest[pa as usize]).length() < 1.0e-6);
+        for &pb in &pts[a + 1..] {
+            let before = (rest[pa as usize] - rest[pb as usize]).length();
+            let after = (s.position(pa) - s.position(pb)).length();
+            assert!((before - after).abs() < 1.0e-5, "distance changed {before} -> {after}");
+        }
+    }
+    s.solve().unwrap();
+    // The skin point, held by one arc, follows the bone point it hangs on.
+    let d = (s.position(skin) - s.position(pts[0])).length();
+    assert!((d - 0.5).abs() < 1.0e-3, "skin follows the jaw: {d}");
+}
+
+#[test]
+fn same_input_gives_bit_identical_output() {
+    for backend in [Backend::Reference, Backend::Parallel] {
+        let run = || {
+            let sh = sheet(&SheetSpec::new(40, 30)).unwrap();
+            let mut s = Solver::new(
+                sh.net,
+                SolverConfig {
+                    backend,
+                    ..SolverConfig::default()
+                },
+            );
+            s.set_activation(sh.muscle.unwrap(), 0.7).unwrap();
+            s.solve().unwrap();
+            s.positions()
+                .iter()
+                .flat_map(|p| p.map(f32::to_bits))
+                .collect::<Vec<u32>>()
+        };
+        assert_eq!(run(), run(), "{backend:?} is not deterministic");
+    }
+}
+
+#[test]
+fn nan_force_or_activation_is_an_error_and_changes_nothing() {
+    let sh = sheet(&SheetSpec::new(10, 10)).unwrap();
+    let mut s = Solver::new(sh.net.clone(), SolverConfig::default());
+    let c = sh.centre();
+    assert!(matches!(
+        s.set_external_force(c, Vec3::new(f32::NAN, 0.0, 0.0)),
+        Err(NetError::NotFinite { .. })
+    ));
+    assert!(matches!(
+        s.set_activation(0, f32::NAN),
+        Err(NetError::ActivationOutOfRange { .. })
+    ));
+    assert!(matches!(
+        s.set_activation(0, 1.5),
+        Err(NetError::ActivationOutOfRange { .. })
+    ));
+    assert!(matches!(s.set_activation(7, 0.5), Err(NetError::UnknownId { .. })));
+    // A finite force whose effect overflows: the sweep fails and the state stays finite.
+    s.set_external_force(c, Vec3::new(3.0e38, 3.0e38, 0.0)).unwrap();
+    let before = s.positions().to_vec();
+    assert!(matches!(s.solve(), Err(SolveError::NonFinite { .. })));
+    assert_eq!(s.positions(), &before[..]);
+}
+
+#[test]
+fn hitting_the_sweep_cap_is_reported_as_not_converged() {
+    let sh = sheet(&SheetSpec::new(30, 30)).unwrap();
+    let mut s = Solver::new(
+        sh.net,
+        SolverConfig {
+            max_sweeps: 3,
+            ..SolverConfig::default()
+        },
+    );
+    s.set_activation(sh.muscle.unwrap(), 1.0).unwrap();
+    let r = s.solve().unwrap();
+    assert!(!r.converged);
+    assert_eq!(r.sweeps, 3);
+    assert!(r.residual > s.config().tolerance);
+}
+
+#[test]
+fn chebyshev_reaches_the_same_equilibrium_in_fewer_sweeps() {
+    let sh = sheet(&SheetSpec::new(40, 40)).unwrap();
+    let m = sh.muscle.unwrap();
+    let mut plain = Solver::new(
+        sh.net.clone(),
+        SolverConfig {
+            tolerance: 1.0e-5,
+            ..SolverConfig::plain()
+        },
+    );
+    let mut fast = Solver::new(
+        sh.net,
+        SolverConfig {
+            tolerance: 1.0e-5,
+            ..SolverConfig::default()
+        },
+    );
+    plain.set_activation(m, 1.0).unwrap();
+    fast.set_activation(m, 1.0).unwrap();
+    let rp = plain.solve().unwrap();
+    let rf = fast.solve().unwrap();
+    assert!(rp.converged && rf.converged, "{rp:?} {rf:?}");
+    assert!(
+        rf.sweeps * 2 < rp.sweeps,
+        "chebyshev {} sweeps, plain {}",
+        rf.sweeps,
+        rp.sweeps
+    );
+    let worst = plain
+        .positions()
+        .iter()
+        .zip(fast.positions())
+        .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
+        .fold(0.0, f32::max);
+    assert!(worst < 1.0e-3 * sh_spacing(), "equilibria differ by {worst} cm");
+}
+
+fn sh_spacing() -> f32 {
+    SheetSpec::new(2, 2).spacing_cm
+}
+
+#[test]
+fn a_linear_muscle_pulls_skin_towards_its_origin_and_the_pull_spreads_and_fades() {
+    let sh = sheet(&SheetSpec::new(30, 15)).unwrap();
+    let mut s = Solver::new(sh.net.clone(), SolverConfig::default());
+    s.set_activation(sh.muscle.unwrap(), 1.0).unwrap();
+    assert!(s.solve().unwrap().converged);
+    let moved = |ix: usize, iy: usize| s.position(sh.skin(ix, iy)) - sh.net.rest_positions()[sh.skin(ix, iy) as usize];
+    let (cx, cy) = (sh.nx / 2, sh.ny / 2);
+    eprintln!("{:?}", (0..sh.nx).map(|i| moved(i, cy).x).collect::<Vec<_>>());
+    assert!(moved(cx, cy).x > 0.0, "the origin lies at +x");
+    assert!(
+        moved(cx, cy).x > moved(cx - 4, cy).x && moved(cx - 4, cy).x > moved(cx - 8, cy).x,
+        "the pull fades with distance"
+    );
+    assert!(moved(cx - 8, cy).x > 0.0, "the pull is reflected across the net");
+}
+
+#[test]
+fn a_sphincter_tightens_its_ring_within_its_plane() {
+    let mut b = NetBuilder::new();
+    let skin = b.add_law(law(1.0, 1.6)).unwrap();
+    let tissue = b.add_law(law(0.2, 3.0)).unwrap();
+    let centre = b.add_point(Vec3::new(0.0, 0.0, -0.5), PointKind::Bone).unwrap();
+    let mut fibers = Vec::new();
+    let mut ring = Vec::new();
+    for k in 0..12 {
+        let a = k as f32 / 12.0 * std::f32::consts::TAU;
+        let dir = Vec3::new(a.cos(), a.sin(), 0.0);
+        let sp = b.add_point(dir * 2.0, PointKind::Skin).unwrap();
+        let bone = b.add_point(dir * 2.0 - Vec3::Z, PointKind::Bone).unwrap();
+        b.add_arc(sp, bone, tissue).unwrap();
+        let mp = b.add_point(dir * 2.0 - Vec3::Z * 0.3, PointKind::Muscle).unwrap();
+        fibers.push(Fiber {
+            muscle_point: mp,
+            anchor: centre,
+            heads: vec![sp],
+        });
+        ring.push(sp);
+    }
+    for k in 0..12 {
+        b.add_arc(ring[k], ring[(k + 1) % 12], skin).unwrap();
+    }
+    b.add_muscle(
+        Muscle {
+            name: "orbicularis".into(),
+            kind: MuscleKind::Sphincter { normal: Vec3::Z },
+            max_force: 0.1,
+            fibers,
+        },
+        skin,
+    )
+    .unwrap();
+    let mut s = Solver::new(b.build().unwrap(), SolverConfig::default());
+    s.set_activation(0, 1.0).unwrap();
+    assert!(s.solve().unwrap().converged);
+    let forces = s.external_forces().to_vec();
+    for f in &s.net().muscles()[0].fibers {
+        let pull = Vec3::from_slice(&forces[f.muscle_point as usize]);
+        let m = s.position(f.muscle_point);
+        assert!(pull.z.abs() < 1.0e-6, "a sphincter pulls within its plane: {pull}");
+        assert!(
+            pull.dot(-m.truncate().extend(0.0)) > 0.0,
+            "and towards its centre: {pull} at {m}"
+        );
+    }
+    for &p in &ring {
+        let q = s.position(p);
+        assert!(q.truncate().length() < 1.95, "ring point {p} did not move in: {q}");
+    }
+}
+
+#[test]
+fn parallel_backend_matches_the_reference_after_one_sweep_and_at_convergence() {
+    let mut spec = SheetSpec::new(37, 29); // not a multiple of the slice width
+    spec.pre_stretch = 1.1;
+    let sh = sheet(&spec).unwrap();
+    let m = sh.muscle.unwrap();
+    let make = |backend| {
+        let mut s = Solver::new(
+            sh.net.clone(),
+            SolverConfig {
+                backend,
+                tolerance: 1.0e-5,
+                ..SolverConfig::default()
+            },
+        );
+        s.set_activation(m, 1.0).unwrap();
+        s.set_external_force(sh.skin(3, 3), Vec3::new(0.01, 0.02, -0.5))
+            .unwrap();
+        s
+    };
+    let (mut r, mut p) = (make(Backend::Reference), make(Backend::Parallel));
+    r.sweep().unwrap();
+    p.sweep().unwrap();
+    let diff = |a: &Solver, b: &Solver| {
+        a.positions()
+            .iter()
+            .zip(b.positions())
+            .map(|(x, y)| (Vec3::from_slice(x) - Vec3::from_slice(y)).length())
+            .fold(0.0, f32::max)
+    };
+    let l = sh.net.mean_rest_len();
+    assert!(diff(&r, &p) < 1.0e-6 * l, "after one sweep: {}", diff(&r, &p));
+    assert!(r.solve().unwrap().converged && p.solve().unwrap().converged);
+    // Both stop when their largest move is below tolerance; the states then agree to well under 1% of an arc.
+    assert!(diff(&r, &p) < 2.0e-3 * l, "at convergence: {}", diff(&r, &p));
+}
+
+#[test]
+fn the_one_pass_wave_reflects_outwards_once_and_relaxation_finishes_the_job() {
+    let sh = sheet(&SheetSpec::new(24, 12)).unwrap();
+    let c = sh.centre();
+    let mut s = Solver::new(
+        sh.net.clone(),
+        SolverConfig {
+            mode: ReflectionMode::OnePassWave,
+            gamma: 1.0,
+            ..SolverConfig::default()
+        },
+    );
+    s.set_external_force(c, Vec3::new(0.05, 0.0, 0.0)).unwrap();
+    let wave = s.solve().unwrap();
+    assert_eq!(wave.sweeps, 1);
+    assert!(!wave.converged, "one pass does not reach equilibrium");
+    let moved = |s: &Solver, k: u32| (s.position(k) - sh.net.rest_positions()[k as usize]).length();
+    assert!(moved(&s, c) > 0.0);
+    let near = moved(&s, sh.skin(sh.nx / 2 - 3, sh.ny / 2));
+    assert!(
+        near > 0.0 && near < moved(&s, c),
+        "the wave spread outwards, fading: {near}"
+    );
+    let mut cfg = *s.config();
+    cfg.mode = ReflectionMode::Relaxation;
+    s.set_config(cfg);
+    let relaxed = s.solve().unwrap();
+    assert!(relaxed.converged && relaxed.residual < wave.residual);
+}
+
+#[test]
+fn bad_nets_are_typed_errors() {
+    let mut b = NetBuilder::new();
+    let l = b.add_law(law(1.0, 1.5)).unwrap();
+    assert!(matches!(
+        b.add_point(Vec3::new(f32::NAN, 0.0, 0.0), PointKind::Skin),
+        Err(NetError::NotFinite { .. })
+    ));
+    let p = b.add_point(Vec3::ZERO, PointKind::Skin).unwrap();
+    assert!(matches!(
+        b.add_arc(p, 5, l),
+        Err(NetError::PointOutOfRange { index: 5, .. })
+    ));
+    assert!(matches!(b.add_arc(p, p, l), Err(NetError::DegenerateArc { .. })));
+    assert!(matches!(
+        b.add_law(SpringLaw::new(1.0, 0.9, 0.5)),
+        Err(NetError::InvalidSpringLaw { .. })
+    ));
+    let q = b.add_point(Vec3::X, PointKind::Skin).unwrap();
+    assert!(matches!(b.set_floor(p, q, Vec3::Z), Err(NetError::InvalidPoint { .. })));
+}
