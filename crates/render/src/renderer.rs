@@ -683,3 +683,16 @@ fn read_back(device: &wgpu::Device, t: &Targets, image: &mut RgbaImage) -> Resul
         .ok_or_else(|| RenderError::Readback("the image has the wrong size".into()))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Editors and binaries move the renderer into worker threads.
+    #[test]
+    fn renderer_is_send_and_sync() {
+        fn check<T: Send + Sync>() {}
+        check::<Renderer>();
+        check::<RenderError>();
+    }
+}
