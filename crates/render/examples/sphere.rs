@@ -35,6 +35,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .with_points(PointInput::new(&marks, Layer::Landmarks))
         .with_overlays(Overlays {
             landmarks: true,
+            // Marks on the far side of the head are hidden by the skin.
+            hide_occluded: true,
             ..Overlays::default()
         });
     let bounds = Bounds::new(Vec3::ZERO, head::RADIUS + head::NOSE_HEIGHT);

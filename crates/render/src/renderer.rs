@@ -2,7 +2,8 @@
 //! buffers between frames, and turns a [`Scene`] seen by a [`Camera`] into an RGBA image.
 //!
 //! Per frame: validate, fill CPU arrays (reused), upload, one render pass (meshes with depth
-//! test; then lines; then points, both on top of everything), copy to a readback buffer, map.
+//! test; then lines; then points, both on top of everything or depth-tested as the scene asks),
+//! copy to a readback buffer, map.
 
 use std::path::Path;
 use std::sync::mpsc;
@@ -23,6 +24,10 @@ use crate::scene::{DEFAULT_SKIN, LineGeometry, Scene, Style};
 /// `[1.0, 0.0, 0.0]` reads back as `(255, 0, 0)`.
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// How far (as a fraction of the camera distance) depth-tested overlays are moved towards the
+/// camera: about 2.5 mm at the presets' distance from a head, enough for marks on the skin.
+const OCCLUSION_NUDGE: f32 = 0.004;
 
 const MESH_WGSL: &str = include_str!("shaders/mesh.wgsl");
 const LINES_WGSL: &str = include_str!("shaders/lines.wgsl");
@@ -107,8 +112,9 @@ pub struct Renderer {
     config: RenderConfig,
     sample_count: u32,
     mesh_pipeline: wgpu::RenderPipeline,
-    line_pipeline: wgpu::RenderPipeline,
-    point_pipeline: wgpu::RenderPipeline,
+    /// Line and point pipelines drawn on top (x-ray), indexed by [`Overlays::hide_occluded`].
+    line_pipelines: [wgpu::RenderPipeline; 2],
+    point_pipelines: [wgpu::RenderPipeline; 2],
     frame_buffer: wgpu::Buffer,
     bind_group: wgpu::BindGroup,
     targets: Targets,
@@ -179,30 +185,34 @@ impl Renderer {
                 attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x3],
             },
             wgpu::PrimitiveTopology::TriangleList,
-            true,
+            Depth::TestAndWrite,
         );
-        let line_pipeline = pipes.create(
-            "lines",
-            LINES_WGSL,
-            wgpu::VertexBufferLayout {
-                array_stride: size_of::<LineVertex>() as u64,
-                step_mode: wgpu::VertexStepMode::Vertex,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
-            },
-            wgpu::PrimitiveTopology::LineList,
-            false,
-        );
-        let point_pipeline = pipes.create(
-            "points",
-            POINTS_WGSL,
-            wgpu::VertexBufferLayout {
-                array_stride: size_of::<PointInstance>() as u64,
-                step_mode: wgpu::VertexStepMode::Instance,
-                attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32, 2 => Float32x3],
-            },
-            wgpu::PrimitiveTopology::TriangleList,
-            false,
-        );
+        let line_pipelines = [Depth::OnTop, Depth::TestOnly].map(|depth| {
+            pipes.create(
+                "lines",
+                LINES_WGSL,
+                wgpu::VertexBufferLayout {
+                    array_stride: size_of::<LineVertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                },
+                wgpu::PrimitiveTopology::LineList,
+                depth,
+            )
+        });
+        let point_pipelines = [Depth::OnTop, Depth::TestOnly].map(|depth| {
+            pipes.create(
+                "points",
+                POINTS_WGSL,
+                wgpu::VertexBufferLayout {
+                    array_stride: size_of::<PointInstance>() as u64,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32, 2 => Float32x3],
+                },
+                wgpu::PrimitiveTopology::TriangleList,
+                depth,
+            )
+        });
         let vertex = wgpu::BufferUsages::VERTEX;
         Ok(Self {
             mesh_vertices: GrowBuffer::new(&device, "tension-render mesh vertices", vertex),
@@ -215,8 +225,8 @@ impl Renderer {
             config,
             sample_count,
             mesh_pipeline,
-            line_pipeline,
-            point_pipeline,
+            line_pipelines,
+            point_pipelines,
             frame_buffer,
             bind_group,
             targets,
@@ -290,7 +300,7 @@ impl Renderer {
     ) -> Result<(), RenderError> {
         scene.validate()?;
         camera.validate()?;
-        let draws = self.fill_scratch(scene, style)?;
+        let draws = self.fill_scratch(scene, camera, style)?;
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let result = self.upload_and_draw(scene, camera, style, draws, image);
@@ -317,7 +327,24 @@ impl Renderer {
     }
 
     /// Builds this frame's vertex arrays from the visible parts of the scene.
-    fn fill_scratch(&mut self, scene: &Scene<'_>, style: Style) -> Result<DrawCounts, RenderError> {
+    fn fill_scratch(&mut self, scene: &Scene<'_>, camera: &Camera, style: Style) -> Result<DrawCounts, RenderError> {
+        // Depth-tested overlays move towards the camera along their view ray (so they land on the
+        // same pixels) by a little, so marks lying on the skin are not hidden by it.
+        let nudge = camera.distance() * OCCLUSION_NUDGE;
+        let perspective = matches!(camera.projection, Projection::Perspective { .. });
+        let (eye, back) = (camera.eye, -camera.forward());
+        let hide = scene.overlays.hide_occluded;
+        let place = move |p: Vec3| -> [f32; 3] {
+            if !hide {
+                return p.to_array();
+            }
+            let towards = if perspective {
+                (eye - p).normalize_or(back)
+            } else {
+                back
+            };
+            (p + towards * nudge).to_array()
+        };
         let s = &mut self.scratch;
         s.mesh_vertices.clear();
         s.mesh_indices.clear();
@@ -355,7 +382,7 @@ impl Renderer {
             let mut push = |k: usize, a: Vec3, b: Vec3| {
                 for p in [a, b] {
                     s.line_vertices.push(LineVertex {
-                        position: p.to_array(),
+                        position: place(p),
                         color: color(k),
                     });
                 }
@@ -376,7 +403,7 @@ impl Renderer {
         for pts in scene.points.iter().filter(|p| scene.overlays.shows(p.layer, style)) {
             s.points
                 .extend(pts.positions.iter().enumerate().map(|(k, p)| PointInstance {
-                    position: p.to_array(),
+                    position: place(*p),
                     radius_px: pts.radius_px,
                     color: pts.colors.map_or(pts.color, |c| c[k]),
                     _pad: 0.0,
@@ -465,12 +492,12 @@ impl Renderer {
                 pass.draw_indexed(0..draws.mesh_indices, 0, 0..1);
             }
             if draws.line_vertices > 0 {
-                pass.set_pipeline(&self.line_pipeline);
+                pass.set_pipeline(&self.line_pipelines[scene.overlays.hide_occluded as usize]);
                 pass.set_vertex_buffer(0, self.line_vertices.buffer().slice(..));
                 pass.draw(0..draws.line_vertices, 0..1);
             }
             if draws.points > 0 {
-                pass.set_pipeline(&self.point_pipeline);
+                pass.set_pipeline(&self.point_pipelines[scene.overlays.hide_occluded as usize]);
                 pass.set_vertex_buffer(0, self.points.buffer().slice(..));
                 pass.draw(0..6, 0..draws.points);
             }
@@ -509,6 +536,17 @@ struct DrawCounts {
     points: u32,
 }
 
+/// How a pipeline uses the depth buffer.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Depth {
+    /// Surfaces: nearest wins, and they hide what is behind.
+    TestAndWrite,
+    /// Overlays that skin in front of them hides.
+    TestOnly,
+    /// Overlays on top of everything (x-ray).
+    OnTop,
+}
+
 /// Builds the three pipelines, which differ only in shader, vertex layout, topology and depth use.
 struct PipelineFactory<'a> {
     device: &'a wgpu::Device,
@@ -523,7 +561,7 @@ impl PipelineFactory<'_> {
         wgsl: &str,
         buffer: wgpu::VertexBufferLayout<'_>,
         topology: wgpu::PrimitiveTopology,
-        depth_test: bool,
+        depth: Depth,
     ) -> wgpu::RenderPipeline {
         let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some(label),
@@ -547,14 +585,13 @@ impl PipelineFactory<'_> {
                 polygon_mode: wgpu::PolygonMode::Fill,
                 conservative: false,
             },
-            // Overlays pass the depth test always and write nothing: they are drawn on top.
             depth_stencil: Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
-                depth_write_enabled: Some(depth_test),
-                depth_compare: Some(if depth_test {
-                    wgpu::CompareFunction::Less
-                } else {
-                    wgpu::CompareFunction::Always
+                depth_write_enabled: Some(depth == Depth::TestAndWrite),
+                depth_compare: Some(match depth {
+                    Depth::TestAndWrite => wgpu::CompareFunction::Less,
+                    Depth::TestOnly => wgpu::CompareFunction::LessEqual,
+                    Depth::OnTop => wgpu::CompareFunction::Always,
                 }),
                 stencil: Default::default(),
                 bias: Default::default(),

@@ -103,7 +103,8 @@ impl LineGeometry<'_> {
     }
 }
 
-/// Line segments drawn one pixel wide (GPU line primitives), on top of the meshes.
+/// Line segments drawn one pixel wide (GPU line primitives), on top of the meshes unless
+/// [`Overlays::hide_occluded`].
 #[derive(Clone, Copy, Debug)]
 pub struct LineInput<'a> {
     /// The segments.
@@ -152,7 +153,7 @@ impl<'a> LineInput<'a> {
 }
 
 /// Points drawn as round dots of a fixed size in pixels (whatever the distance), on top of
-/// everything else.
+/// everything else unless [`Overlays::hide_occluded`].
 #[derive(Clone, Copy, Debug)]
 pub struct PointInput<'a> {
     /// Where the dots are, world cm.
@@ -237,6 +238,10 @@ pub struct Overlays {
     pub muscles: bool,
     /// The landmarks layer.
     pub landmarks: bool,
+    /// Hide overlay lines and points that skin is in front of (depth-tested against the meshes,
+    /// nudged a little towards the camera so marks on the surface stay visible). Off by default:
+    /// overlays are drawn on top of everything, x-ray, as the paper's display shows muscles.
+    pub hide_occluded: bool,
 }
 
 impl Overlays {

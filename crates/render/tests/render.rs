@@ -240,7 +240,7 @@ fn the_same_scene_renders_bit_identical_pixels() {
         .with_overlays(Overlays {
             arcs: true,
             landmarks: true,
-            muscles: false,
+            ..Overlays::default()
         });
     let cam = Camera::three_quarter(bounds()).rotated(0.1, 0.2, 0.05);
     let first = r.render(&scene, &cam, Style::Shaded).unwrap();
@@ -493,4 +493,41 @@ fn given_normals_are_used_instead_of_computed_ones() {
     // Computed normals follow the sphere: the two sides are lit differently.
     let (ca, cb) = render(&mut r, mesh);
     assert!(diff(ca, cb) > 30, "{ca:?} vs {cb:?}");
+}
+
+#[test]
+fn hide_occluded_hides_overlays_behind_the_skin_but_keeps_marks_on_it() {
+    let Some(mut r) = renderer(W, W, false) else { return };
+    let h = head::head(32, 48);
+    // From the front, the right eye is in view; a mark on the back of the head is behind it.
+    let back = Vec3::new(-5.0, -4.0, -(head::RADIUS.powi(2) - 41.0).sqrt());
+    let marks = [h.eyes[0], back];
+    let fibre = [[Vec3::new(3.0, -6.0, 0.0), Vec3::new(3.0, 6.0, 0.0)]]; // inside the head
+    let cam = Camera::front(bounds());
+    let render = |r: &mut Renderer, hide_occluded| {
+        let scene = head_scene(&h)
+            .with_points(PointInput::new(&marks, Layer::Landmarks).with_color([0.0, 1.0, 0.0]))
+            .with_lines(LineInput::segments(&fibre, Layer::Muscles).with_color([0.0, 1.0, 0.0]))
+            .with_overlays(Overlays {
+                landmarks: true,
+                hide_occluded,
+                ..Overlays::default()
+            });
+        r.render(&scene, &cam, Style::Muscles).unwrap()
+    };
+    // Green at or next to (for the one-pixel line) where `p` projects.
+    let green = |img: &RgbaImage, p: Vec3| {
+        let at = cam.project(p, SIZE).unwrap();
+        (-1..=1).any(|dy| (-1..=1).any(|dx| pixel_at(img, at + Vec2::new(dx as f32, dy as f32)) == [0, 255, 0, 255]))
+    };
+
+    let xray = render(&mut r, false);
+    let hidden = render(&mut r, true);
+    let fibre_mid = (fibre[0][0] + fibre[0][1]) * 0.5;
+    assert!(green(&xray, h.eyes[0]), "x-ray: the eye's mark");
+    assert!(green(&xray, back), "x-ray: the mark on the back");
+    assert!(green(&xray, fibre_mid), "x-ray: the fibre");
+    assert!(green(&hidden, h.eyes[0]), "a mark on the visible skin stays");
+    assert!(!green(&hidden, back), "the mark on the back of the head is hidden");
+    assert!(!green(&hidden, fibre_mid), "the fibre inside the head is hidden");
 }
