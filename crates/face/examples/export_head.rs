@@ -1,0 +1,46 @@
+//! Writes the generated head (a preset, at a resolution) as OBJ files plus its landmarks:
+//! `cargo run -p face --example export_head -- OUT_DIR [PRESET] [RESOLUTION]`.
+//! `head.obj` has per-vertex colours after each `v` (a common OBJ extension).
+
+use std::io::Write;
+use std::path::PathBuf;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let out = PathBuf::from(args.next().unwrap_or_else(|| ".".into()));
+    let preset = args.next().unwrap_or_else(|| "average".into());
+    let resolution: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(20_000);
+    let params = face::HeadParams::preset(&preset).ok_or(format!("no preset `{preset}`"))?;
+    let head = face::generate_head(&params, resolution)?;
+    std::fs::create_dir_all(&out)?;
+
+    let mut obj = std::io::BufWriter::new(std::fs::File::create(out.join("head.obj"))?);
+    for (p, c) in head.mesh.positions.iter().zip(&head.colors) {
+        writeln!(obj, "v {} {} {} {} {} {}", p.x, p.y, p.z, c[0], c[1], c[2])?;
+    }
+    for t in &head.mesh.triangles {
+        writeln!(obj, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1)?;
+    }
+    for (k, eye) in head.eyes.iter().enumerate() {
+        let mut file = std::io::BufWriter::new(std::fs::File::create(out.join(format!("eye{k}.obj")))?);
+        for (p, c) in eye.mesh.positions.iter().zip(&eye.colors) {
+            writeln!(file, "v {} {} {} {} {} {}", p.x, p.y, p.z, c[0], c[1], c[2])?;
+        }
+        for t in &eye.mesh.triangles {
+            writeln!(file, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1)?;
+        }
+    }
+    let ids: Vec<String> = head.landmarks.0.iter().map(u32::to_string).collect();
+    std::fs::write(
+        out.join("landmarks.json"),
+        format!("{{\"landmarks68\": [{}]}}\n", ids.join(", ")),
+    )?;
+    println!(
+        "{} skin vertices, {} triangles, {} boundary loops -> {}",
+        head.mesh.vertex_count(),
+        head.mesh.triangle_count(),
+        head.mesh.boundary_loops().len(),
+        out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,96 @@
+//! The project's own default head: Parke-style identity parameters, a generator that builds
+//! the skin, eyeballs, landmarks and rig hints by construction, and the types it returns.
+
+mod base;
+mod eyeball;
+mod generate;
+mod grid;
+mod layout;
+mod params;
+mod region;
+mod sculpt;
+mod tissue;
+
+pub use eyeball::{EyeRegion, Eyeball};
+pub use generate::{MAX_RESOLUTION, MIN_RESOLUTION, generate_head};
+pub use params::HeadParams;
+pub use region::Region;
+
+use glam::Vec3;
+
+use crate::landmarks::Landmarks68;
+use crate::mesh::Mesh;
+
+/// The margins of one eye's lids as vertex loops of the skin mesh, each ordered by
+/// increasing x and including both corners (the corners are shared by the two lids).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct EyeLids {
+    /// The upper lid margin.
+    pub upper: Vec<u32>,
+    /// The lower lid margin.
+    pub lower: Vec<u32>,
+}
+
+/// The lip contours as closed vertex loops of the skin mesh, each starting at the right
+/// mouth corner, running along the upper lip to the left corner and back along the lower lip.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LipContours {
+    /// The vermilion border (the outer edge of the red lips).
+    pub outer: Vec<u32>,
+    /// The inner lip line: the boundary of the mouth opening.
+    pub inner: Vec<u32>,
+}
+
+/// The jaw's hinge axis through the two condyles (anatomy.md section 4: about L0/L16 height,
+/// 1 cm behind and 1.75 cm medial of the L0/L16 skin).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JawHinge {
+    /// The right condyle centre (x < 0).
+    pub right: Vec3,
+    /// The left condyle centre (x > 0).
+    pub left: Vec3,
+}
+
+impl JawHinge {
+    /// Unit axis from the right condyle to the left one (about +x); opening the jaw is a
+    /// positive rotation about it (the chin moves down and back).
+    pub fn axis(&self) -> Vec3 {
+        (self.left - self.right).normalize_or(Vec3::X)
+    }
+
+    /// The midpoint between the condyles.
+    pub fn centre(&self) -> Vec3 {
+        (self.left + self.right) * 0.5
+    }
+}
+
+/// The generated head: skin, eyes, landmarks and the hints the rig builds on.
+/// Every per-vertex vector has one entry per skin vertex.
+#[derive(Debug, Clone)]
+pub struct GeneratedHead {
+    /// The parameters it was built from.
+    pub params: HeadParams,
+    /// The skin: one connected surface closed over the crown, open at the eyes, the mouth
+    /// and the neck cut.
+    pub mesh: Mesh,
+    /// The 68 landmarks, by construction.
+    pub landmarks: Landmarks68,
+    /// What part of the face each vertex belongs to.
+    pub regions: Vec<Region>,
+    /// A suggested skin colour per vertex, linear RGB (lips redder, brows and hair darker).
+    pub colors: Vec<[f32; 3]>,
+    /// The eyeballs, [right, left].
+    pub eyes: [Eyeball; 2],
+    /// The lid margins, [right eye, left eye].
+    pub lids: [EyeLids; 2],
+    /// The lip contours.
+    pub lips: LipContours,
+    /// The jaw hinge.
+    pub jaw_hinge: JawHinge,
+    /// How much each vertex follows the jaw: 1 on the chin and lower lip, 0 above the mouth,
+    /// smooth in between.
+    pub jaw_weights: Vec<f32>,
+    /// Soft-tissue depth from skin to bone along the inward normal, in cm (after anatomy.md
+    /// section 3: thin over the forehead and nose bridge, thick over cheeks and lips).
+    pub tissue_depth_cm: Vec<f32>,
+}
