@@ -551,3 +551,76 @@ fn bad_nets_are_typed_errors() {
     let q = b.add_point(Vec3::X, PointKind::Skin).unwrap();
     assert!(matches!(b.set_floor(p, q, Vec3::Z), Err(NetError::InvalidPoint { .. })));
 }
+
+#[test]
+fn parallel_backend_matches_the_reference_on_a_net_with_more_than_16_spring_laws() {
+    // Each skin row and each tissue column has its own law (the parallel sweep keeps up to 16 laws in
+    // registers and gathers the rest from the law table), and 2 x 17 x 9 points fill no whole slice.
+    let (nx, ny) = (17, 9);
+    let mut b = NetBuilder::new();
+    let rows: Vec<LawId> = (0..ny)
+        .map(|r| b.add_law(law(0.6 + 0.15 * r as f32, 1.3 + 0.04 * r as f32)).unwrap())
+        .collect();
+    let tissue: Vec<LawId> = (0..nx)
+        .map(|c| b.add_law(SpringLaw::new(0.04 + 0.005 * c as f32, 3.0, 0.5)).unwrap())
+        .collect();
+    assert!(rows.len() + tissue.len() + 1 > 16);
+    for iy in 0..ny {
+        for ix in 0..nx {
+            b.add_point(Vec3::new(ix as f32 * 0.2, iy as f32 * 0.2, 0.0), PointKind::Skin)
+                .unwrap();
+        }
+    }
+    let bone = b.point_count() as u32;
+    for iy in 0..ny {
+        for ix in 0..nx {
+            b.add_point(Vec3::new(ix as f32 * 0.2, iy as f32 * 0.2, -0.5), PointKind::Bone)
+                .unwrap();
+        }
+    }
+    let at = |ix: usize, iy: usize| (iy * nx + ix) as u32;
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let p = at(ix, iy);
+            if ix + 1 < nx {
+                b.add_arc(p, at(ix + 1, iy), rows[iy]).unwrap();
+            }
+            if iy + 1 < ny {
+                b.add_arc(p, at(ix, iy + 1), rows[(iy + 4) % ny]).unwrap();
+            }
+            if ix + 1 < nx && iy + 1 < ny {
+                b.add_arc(p, at(ix + 1, iy + 1), rows[(iy + 2) % ny]).unwrap();
+            }
+            b.add_arc(p, bone + p, tissue[ix]).unwrap();
+            b.set_floor(p, bone + p, Vec3::Z).unwrap();
+        }
+    }
+    let net = b.build().unwrap();
+    let make = |backend| {
+        let mut s = Solver::new(
+            net.clone(),
+            SolverConfig {
+                backend,
+                tolerance: 1.0e-5,
+                ..SolverConfig::default()
+            },
+        );
+        s.set_external_force(at(3, 4), Vec3::new(0.05, 0.02, -0.3)).unwrap();
+        s.set_external_force(at(12, 2), Vec3::new(-0.04, 0.03, 0.1)).unwrap();
+        s
+    };
+    let (mut r, mut p) = (make(Backend::Reference), make(Backend::Parallel));
+    r.sweep().unwrap();
+    p.sweep().unwrap();
+    let diff = |a: &Solver, b: &Solver| {
+        a.positions()
+            .iter()
+            .zip(b.positions())
+            .map(|(x, y)| (Vec3::from_slice(x) - Vec3::from_slice(y)).length())
+            .fold(0.0, f32::max)
+    };
+    let l = net.mean_rest_len();
+    assert!(diff(&r, &p) < 1.0e-6 * l, "after one sweep: {}", diff(&r, &p));
+    assert!(r.solve().unwrap().converged && p.solve().unwrap().converged);
+    assert!(diff(&r, &p) < 2.0e-3 * l, "at convergence: {}", diff(&r, &p));
+}
