@@ -145,10 +145,21 @@ fn skin_is_a_valid_outward_manifold() {
         "nose tip normal points +z: {}",
         mesh.normals[tip]
     );
-    let bb = mesh.bounding_box().unwrap();
-    let size = bb.size();
-    assert!((14.0..17.0).contains(&size.x), "head width {}", size.x);
+    let size = mesh.bounding_box().unwrap().size();
+    assert!((16.0..20.0).contains(&size.x), "width across the ears {}", size.x);
     assert!((18.0..23.0).contains(&size.z), "head depth {}", size.z);
+    let skull_width = mesh
+        .positions
+        .iter()
+        .zip(&h.regions)
+        .filter(|(_, r)| **r != Region::Ear)
+        .map(|(p, _)| p.x.abs())
+        .fold(0.0f32, f32::max)
+        * 2.0;
+    assert!(
+        (skull_width - HeadParams::default().head_width).abs() < 0.8,
+        "head width {skull_width}"
+    );
 }
 
 #[test]

@@ -90,6 +90,8 @@ struct VertexInfo {
     side: f32,
     sample: Sample,
     front: f32,
+    /// Ear mask, 0..1.
+    ear: f32,
 }
 
 struct Builder {
@@ -185,7 +187,13 @@ impl Builder {
         let sample = self.sculpt.sample(base.x, base.y);
         let w = sample.lid_weight;
         let dz = (1.0 - w) * sample.dz_features + w * (sample.lid_z - base.z);
-        let position = base + Vec3::Z * (front * dz);
+        let mut position = base + Vec3::Z * (front * dz);
+        let side = smoothstep(0.55, 0.85, theta.sin().abs());
+        let (ear, ear_mask) = self.sculpt.ear(base.z, base.y);
+        if side > 0.0 && ear_mask > 0.0 {
+            let out = Vec3::new(base.x, 0.0, base.z).normalize_or(Vec3::X);
+            position += out * (ear * side);
+        }
         (
             position,
             VertexInfo {
@@ -193,6 +201,7 @@ impl Builder {
                 side: vertex_side,
                 sample,
                 front,
+                ear: ear_mask * side,
             },
         )
     }
@@ -227,6 +236,7 @@ impl Builder {
             side: 1.0,
             sample: Sample::default(),
             front: 0.0,
+            ear: 0.0,
         });
 
         let grid_id = |column: usize, row: usize| (row * columns + column) as u32;
@@ -288,7 +298,12 @@ impl Builder {
         let regions: Vec<Region> = (0..mesh.vertex_count())
             .map(|v| self.region(mesh.positions[v], &info[v]))
             .collect();
-        let mut jaw_weights: Vec<f32> = mesh.positions.iter().map(|&p| self.jaw_weight(p, &jaw_hinge)).collect();
+        let mut jaw_weights: Vec<f32> = mesh
+            .positions
+            .iter()
+            .zip(&info)
+            .map(|(&p, i)| self.jaw_weight(p, &jaw_hinge) * (1.0 - i.ear))
+            .collect();
         for &v in &mouth_upper[1..mouth_upper.len() - 1] {
             jaw_weights[v as usize] = 0.0;
         }
@@ -506,6 +521,9 @@ impl Builder {
         let l = &self.l;
         let s = &i.sample;
         let ax = p.x.abs();
+        if i.ear > 0.5 {
+            return Region::Ear;
+        }
         if i.front < 0.3 {
             return if p.y > -2.5 { Region::Scalp } else { Region::Neck };
         }
@@ -582,7 +600,8 @@ impl Builder {
         }
         // Hair: above a hairline that runs from the forehead down the temples to a sideburn,
         // round behind the ear and down to the nape.
-        let hair_mask = smoothstep(-0.3, 0.3, p.y - self.hairline(p));
+        let hair_mask = smoothstep(-0.3, 0.3, p.y - self.hairline(p)) * (1.0 - i.ear);
+        c = c.lerp(skin * Vec3::new(0.97, 0.88, 0.88), i.ear);
         c = c.lerp(hair, hair_mask);
         c.to_array()
     }
@@ -594,11 +613,10 @@ impl Builder {
         let knots = [
             (0.0, b + 5.3),
             (0.75, b + 4.6),
-            (1.05, 2.8),
-            (1.35, 1.2),
-            (1.52, -1.8),
-            (1.62, 1.6),
-            (1.95, 1.6),
+            (1.05, 3.0),
+            (1.2, -0.5),
+            (1.3, 2.9),
+            (1.85, 2.9),
             (2.3, -3.0),
             (PI, -5.0),
         ];

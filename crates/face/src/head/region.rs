@@ -30,6 +30,8 @@ pub enum Region {
     Chin,
     /// Lower face over the mandible, beside the chin.
     Jaw,
+    /// The outer ear.
+    Ear,
     /// Neck and the skin under the chin.
     Neck,
 }

@@ -50,17 +50,19 @@ pub(crate) struct Sculpt {
     pub eye_centres: [Vec3; 2],
     /// Radii of the ellipsoid the lids lie on, around each eyeball centre.
     lid_radii: Vec3,
+    /// Depth of the ear centre.
+    ear_z: f32,
 }
 
 impl Sculpt {
-    /// `eye_surface_z` is the depth of the face (base plus features) in front of the right
-    /// eye centre; the eyeballs are set back from it.
+    /// The fields for one head; the eyeballs are placed later by [`Sculpt::set_eye_depth`].
     pub(crate) fn new(p: &HeadParams, l: &Layout) -> Self {
         Sculpt {
             p: *p,
             l: *l,
             eye_centres: [Vec3::ZERO; 2],
             lid_radii: Vec3::new(0.62 * (l.eye_outer_x - l.eye_inner_x), 1.6, p.eye_radius + 0.12),
+            ear_z: l.glabella_z - 0.5 * p.head_length + 0.8,
         }
     }
 
@@ -126,30 +128,29 @@ impl Sculpt {
                 let t = (l.nasion_y - y) / span;
                 let h0 = 0.22;
                 if t >= 0.0 {
-                    h0 + (p.nose_projection - h0) * t.min(1.0).powf(1.4)
+                    h0 + (0.85 * p.nose_projection - h0) * t.min(1.0).powf(1.3)
                 } else {
                     h0 * bump(t * span / 0.6)
                 }
             } else if y > l.subnasale_y {
                 let u = (l.tip_y - y) / (l.tip_y - l.subnasale_y);
-                p.nose_projection * (1.0 - u * u).max(0.0).sqrt()
+                0.85 * p.nose_projection * (1.0 - u * u).max(0.0).sqrt()
             } else {
                 0.0
             }
         };
         let t = ((l.nasion_y - y) / (l.nasion_y - l.tip_y)).clamp(0.0, 1.0);
-        let half_width = 0.42 + 0.42 * t.powf(1.5);
+        let half_width = 0.48 + 0.3 * t.powf(1.5);
         let u = x / half_width;
         let ridge = nose_h * (-(u * u) - 0.25 * u.powi(4)).exp();
-        let lobule = 0.22
+        let lobule = 0.28
             * p.nose_projection
-            * bump(x / 0.75)
-            * bump((y - (l.tip_y + 0.15)) / 0.6)
-            * smoothstep(l.subnasale_y, l.subnasale_y + 0.35, y);
+            * bump((x / 0.8).hypot((y - (l.tip_y + 0.05)) / 0.65))
+            * smoothstep(l.subnasale_y - 0.1, l.subnasale_y + 0.45, y);
         let ala_x = p.nose_width * 0.5 - 0.55;
         let ala_y = l.subnasale_y + 0.5;
-        let ala_r = ((ax - ala_x) / 0.55).hypot((y - ala_y) / 0.5);
-        let ala = 0.5 * p.nose_projection * bump(ala_r) * smoothstep(l.subnasale_y - 0.3, l.subnasale_y + 0.1, y);
+        let ala_r = ((ax - ala_x) / 0.55).hypot((y - ala_y) / 0.45);
+        let ala = 0.38 * p.nose_projection * bump(ala_r) * smoothstep(l.subnasale_y - 0.45, l.subnasale_y + 0.25, y);
         let alar_groove = -0.15 * bump((ala_r - 1.25) / 0.25) * smoothstep(ala_y - 0.6, ala_y + 0.1, y);
         let nose = ridge + lobule + ala + alar_groove;
         dz += nose;
@@ -213,10 +214,32 @@ impl Sculpt {
         let c = self.eye_centres[eye];
         let q = ((x - c.x) / self.lid_radii.x).hypot((y - c.y) / self.lid_radii.y);
         s.eye = eye;
-        s.lid_weight = 1.0 - smoothstep(0.7, 1.05, q);
-        s.lid_z = c.z + self.lid_radii.z * (1.0 - q * q).max(0.0).sqrt();
+        s.lid_weight = 1.0 - smoothstep(0.6, 1.3, q);
+        s.lid_z = c.z + self.lid_radii.z * (1.0 - (q / 1.15).powi(2)).max(0.0).sqrt();
         s.dz_features = dz;
         s
+    }
+
+    /// The ear at side-view point (z, y) (either side): outward displacement (cm) and a
+    /// 0..1 mask. A flap standing out more at its back edge, a helix rim, a concha bowl.
+    pub(crate) fn ear(&self, z: f32, y: f32) -> (f32, f32) {
+        let l = &self.l;
+        let centre_y = 0.5 * (l.brow_y + l.subnasale_y);
+        let half_height = 0.5 * (l.brow_y - l.subnasale_y) + 0.1;
+        let u = (z - self.ear_z) / (0.52 * half_height);
+        let v = (y - centre_y) / half_height;
+        let r = u.hypot(v);
+        if r > 1.1 {
+            return (0.0, 0.0);
+        }
+        let mask = smoothstep(1.0, 0.9, r);
+        let back = ((1.0 - u) * 0.5).clamp(0.0, 1.0);
+        let lobe = 1.0 - 0.45 * smoothstep(-0.55, -0.95, v);
+        let flap = 1.7 * (0.3 + 0.7 * back) * lobe;
+        let rim = 0.22 * bump((r - 0.87) / 0.07);
+        let concha = 0.95 * bump(((u - 0.2) / 0.42).hypot((v + 0.08) / 0.3));
+        let fossa = 0.35 * bump(((u + 0.05) / 0.35).hypot((v - 0.5) / 0.22));
+        ((flap + rim - concha - fossa).max(0.05) * mask, mask)
     }
 
     /// How far (0 at the lid margin .. 1 at the orbit rim) point (x, y) is into the lid area;

@@ -131,6 +131,7 @@ pub(crate) fn tissue_depths(positions: &[Vec3], regions: &[Region], landmarks: &
         .map(|(&p, &region)| match region {
             Region::UpperLid => 0.30,
             Region::LowerLid => 0.35,
+            Region::Ear => 0.3,
             _ => {
                 let background = if region == Region::Neck { 1.2 } else { 0.55 };
                 let (mut sum, mut weight) = (background * 0.02, 0.02);
