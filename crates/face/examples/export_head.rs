@@ -1,6 +1,7 @@
 //! Writes the generated head (a preset, at a resolution) as OBJ files plus its landmarks:
 //! `cargo run -p face --example export_head -- OUT_DIR [PRESET] [RESOLUTION]`.
-//! `head.obj` has per-vertex colours after each `v` (a common OBJ extension).
+//! `head.obj` has per-vertex colours after each `v` (a common OBJ extension). A fourth argument
+//! `jaw`, `tissue` or `regions` colours the skin by jaw weight, soft-tissue depth or region.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -12,10 +13,30 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let resolution: usize = args.next().map(|s| s.parse()).transpose()?.unwrap_or(20_000);
     let params = face::HeadParams::preset(&preset).ok_or(format!("no preset `{preset}`"))?;
     let head = face::generate_head(&params, resolution)?;
+    let colors: Vec<[f32; 3]> = match args.next().as_deref() {
+        Some("jaw") => head.jaw_weights.iter().map(|&w| [w, 0.2, 1.0 - w]).collect(),
+        Some("tissue") => head
+            .tissue_depth_cm
+            .iter()
+            .map(|&d| {
+                let t = (d / 2.0).clamp(0.0, 1.0);
+                [t, 1.0 - t, 0.3]
+            })
+            .collect(),
+        Some("regions") => head
+            .regions
+            .iter()
+            .map(|&r| {
+                let k = r as usize as f32;
+                [(k * 0.37).fract(), (k * 0.61 + 0.3).fract(), (k * 0.83 + 0.6).fract()]
+            })
+            .collect(),
+        _ => head.colors.clone(),
+    };
     std::fs::create_dir_all(&out)?;
 
     let mut obj = std::io::BufWriter::new(std::fs::File::create(out.join("head.obj"))?);
-    for (p, c) in head.mesh.positions.iter().zip(&head.colors) {
+    for (p, c) in head.mesh.positions.iter().zip(&colors) {
         writeln!(obj, "v {} {} {} {} {} {}", p.x, p.y, p.z, c[0], c[1], c[2])?;
     }
     for t in &head.mesh.triangles {

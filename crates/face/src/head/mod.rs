@@ -1,5 +1,32 @@
 //! The project's own default head: Parke-style identity parameters, a generator that builds
 //! the skin, eyeballs, landmarks and rig hints by construction, and the types it returns.
+//!
+//! How it is built ([`generate_head`]):
+//!
+//! 1. **Base volume.** A smooth union of ellipsoids (cranium, face mass, jaw, chin) and an
+//!    elliptic neck cylinder, sized from [`HeadParams`]; the eye line (the canthi) is y = 0.
+//! 2. **Grid.** Columns are angles round the vertical axis (denser over the face), with knots
+//!    that put columns exactly at the eye and mouth corners. Rows are rays cast onto the base
+//!    surface: from the neck cut up to below the lips (rays fanning down from the axis, spaced
+//!    by arc length), horizontal slices across the face (knots on the eye line and the mouth
+//!    line), and rays fanning up over the crown to one pole vertex. The grid is mirror
+//!    symmetric, quads are split symmetrically, and winding is outward.
+//! 3. **Openings.** Between each pair of corner columns the eye-line (and mouth-line) row is
+//!    doubled: the upper lid (lip) uses one copy, the lower the other; shifting the rows near the
+//!    seam apart opens an almond fissure (upper lid peak medial, lower lateral) and a lip gap.
+//!    The openings' boundaries are exactly the lid margins and the inner lip line.
+//! 4. **Features.** Smooth displacement fields over the front view move vertices along +z: brow
+//!    ridge, glabella, temples, nose (bridge, lobule, alae, alar groove), cheekbones, nasolabial
+//!    fold, dental arch, philtrum, lips (cupid's bow, vermilion roll), mentolabial sulcus and
+//!    chin; around each eye the skin lies on an ellipsoid just outside the eyeball (the lids),
+//!    blended into the face at the orbit rim. Ears are displaced outwards at the sides.
+//! 5. **By construction.** Landmarks are the seam corners and margin vertices (eyes, mouth),
+//!    midline vertices (nose, lips), vertices nearest parametric targets (brows, vermilion
+//!    border, alae) and the outermost forward-facing vertices round the face (jaw line).
+//!    Regions, colours, jaw weights, the jaw hinge and tissue depths follow from the same fields.
+//!
+//! Every identity (preset) uses the average head's step counts, so heads of one resolution
+//! share one topology: only positions differ.
 
 mod base;
 mod eyeball;
