@@ -200,6 +200,25 @@ fn openings_at_the_eyes_mouth_and_neck() {
     assert_eq!(h.lips.outer.len(), h.lips.inner.len());
 }
 
+/// Triangles whose normal points against the mean normal of their corners: folds in the surface.
+fn folded_triangles(h: &GeneratedHead) -> usize {
+    let m = &h.mesh;
+    m.triangles
+        .iter()
+        .filter(|t| {
+            let [a, b, c] = t.map(|v| m.positions[v as usize]);
+            let face = (b - a).cross(c - a);
+            let corners: Vec3 = t.iter().map(|&v| m.normals[v as usize]).sum();
+            face.dot(corners) <= 0.0
+        })
+        .count()
+}
+
+#[test]
+fn surface_has_no_folds() {
+    assert_eq!(folded_triangles(head()), 0);
+}
+
 fn lm_y(h: &GeneratedHead, i: usize) -> f32 {
     h.landmarks.position(i, &h.mesh.positions).unwrap().y
 }
@@ -260,6 +279,7 @@ fn resolution_scales_the_vertex_count() {
         assert_eq!(h.jaw_weights.len(), h.mesh.vertex_count());
         assert_eq!(h.tissue_depth_cm.len(), h.mesh.vertex_count());
         assert_eq!(h.mesh.boundary_loops().len(), 4);
+        assert_eq!(folded_triangles(&h), 0, "{target}: folds");
     }
 }
 

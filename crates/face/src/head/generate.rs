@@ -191,8 +191,8 @@ impl Builder {
         let side = smoothstep(0.55, 0.85, theta.sin().abs());
         let (ear, ear_mask) = self.sculpt.ear(base.z, base.y);
         if side > 0.0 && ear_mask > 0.0 {
-            let out = Vec3::new(base.x, 0.0, base.z).normalize_or(Vec3::X);
-            position += out * (ear * side);
+            // Straight out along x: a radial push would shear the flap's edge over its neighbours.
+            position.x += base.x.signum() * ear * side;
         }
         (
             position,
@@ -521,7 +521,7 @@ impl Builder {
         let l = &self.l;
         let s = &i.sample;
         let ax = p.x.abs();
-        if i.ear > 0.5 {
+        if i.ear > 0.1 {
             return Region::Ear;
         }
         if i.front < 0.3 {

@@ -232,7 +232,7 @@ impl Sculpt {
         if r > 1.1 {
             return (0.0, 0.0);
         }
-        let mask = smoothstep(1.0, 0.9, r);
+        let mask = smoothstep(1.0, 0.72, r);
         let back = ((1.0 - u) * 0.5).clamp(0.0, 1.0);
         let lobe = 1.0 - 0.45 * smoothstep(-0.55, -0.95, v);
         let flap = 1.7 * (0.3 + 0.7 * back) * lobe;
