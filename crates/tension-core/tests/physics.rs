@@ -555,7 +555,7 @@ fn bad_nets_are_typed_errors() {
 #[test]
 fn parallel_backend_matches_the_reference_on_a_net_with_more_than_16_spring_laws() {
     // Each skin row and each tissue column has its own law (the parallel sweep keeps up to 16 laws in
-    // registers and gathers the rest from the law table), and 2 x 17 x 9 points fill no whole slice.
+    // registers and gathers the rest from the law table), and its 2 x 17 x 9 points end in a partial slice.
     let (nx, ny) = (17, 9);
     let mut b = NetBuilder::new();
     let rows: Vec<LawId> = (0..ny)

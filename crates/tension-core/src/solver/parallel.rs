@@ -1,6 +1,6 @@
 //! The fast CPU sweep: the reference sweep computed 16 points at a time over the sliced rows, on threads.
 //!
-//! Work is split into tasks of [`SLICES_PER_TASK`] slices of 16 points, run on rayon; every task writes
+//! Work is split into tasks of up to 64 slices of 16 points, run on rayon; every task writes
 //! its own points and its own statistics, which are merged in task order, so the result does not depend
 //! on the number of threads.
 //!
@@ -23,8 +23,14 @@ use glam::Vec3;
 use rayon::prelude::*;
 use std::sync::OnceLock;
 
-/// Slices per rayon task: big enough to amortise scheduling, small enough to balance two cores.
+/// Slices per rayon task at most: big enough to amortise scheduling, small enough to balance two cores.
 const SLICES_PER_TASK: usize = 64;
+
+/// Slices per task for a net of `slices` slices: small nets are cut into at least 8 tasks so that
+/// several threads share them. Depends on the net only, so the statistics do not depend on the threads.
+fn slices_per_task(slices: usize) -> usize {
+    slices.div_ceil(8).clamp(4, SLICES_PER_TASK)
+}
 
 /// Per-lane sums of one slice's gather.
 struct Gathered {
@@ -104,12 +110,6 @@ unsafe fn gather_slice(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512vl,avx2,fma")]
-unsafe fn gather_slice_avx512(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
-    unsafe { gather_slice(net, x, g) }
-}
-
-#[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn gather_slice_avx2(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
     unsafe { gather_slice(net, x, g) }
@@ -127,11 +127,15 @@ fn sweep_slices(
     let n = net.point_count();
     for (k, chunk) in out.chunks_mut(SLICE).enumerate() {
         let g = first_slice + k;
+        let i0 = g * SLICE;
+        if net.kinds[i0..i0 + chunk.len()].iter().all(|k| !k.is_free()) {
+            // Bone only: nothing to gather.
+            chunk.copy_from_slice(&input.x[i0..i0 + chunk.len()]);
+            continue;
+        }
         // SAFETY: the net's slot indices are valid (see gather_slice); the CPU features were detected.
         let acc = unsafe {
             match isa {
-                #[cfg(target_arch = "x86_64")]
-                Isa::Avx512 => gather_slice_avx512(net, input.x, g),
                 #[cfg(target_arch = "x86_64")]
                 Isa::Avx2 => gather_slice_avx2(net, input.x, g),
                 _ => gather_slice(net, input.x, g),
@@ -155,7 +159,9 @@ fn sweep_slices(
     stats
 }
 
+/// Which sweep loop this CPU runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
 enum Isa {
     Avx512,
     Avx2,
@@ -215,12 +221,13 @@ fn sweep_on(
         Isa::Avx512 if n >= 1 << 29 || net.laws.len() >= 1 << 29 => Isa::Avx2,
         other => other,
     };
-    let task_points = SLICE * SLICES_PER_TASK;
+    let per_task = slices_per_task(n.div_ceil(SLICE));
+    let task_points = SLICE * per_task;
     let mut run = || {
         let parts: Vec<SweepStats> = out
             .par_chunks_mut(task_points)
             .enumerate()
-            .map(|(t, chunk)| sweep_task(net, input, chunk, t * SLICES_PER_TASK, isa))
+            .map(|(t, chunk)| sweep_task(net, input, chunk, t * per_task, isa))
             .collect();
         // Merged in task order: the same sums whatever the number of threads.
         parts.into_iter().fold(SweepStats::default(), SweepStats::merge)
@@ -830,19 +837,27 @@ mod tests {
 
     #[test]
     fn the_portable_loop_matches_the_reference_to_rounding() {
-        for net in nets() {
+        let isas = if detect() == Isa::Portable {
+            vec![Isa::Portable]
+        } else {
+            vec![Isa::Portable, Isa::Avx2]
+        };
+        for (net, isa) in nets()
+            .into_iter()
+            .flat_map(|net| isas.iter().map(move |&i| (net.clone(), i)))
+        {
             let s = state(&net, 0.01, 0.01);
             let inp = input(&s, 1.3);
             let mut want = vec![[0.0; 4]; net.point_count()];
             let mut got = vec![[0.0; 4]; net.point_count()];
             let r = cpu::sweep(&net, &inp, &mut want);
-            let p = sweep_on(&net, &inp, &mut got, None, Isa::Portable);
+            let p = sweep_on(&net, &inp, &mut got, None, isa);
             let worst = got
                 .iter()
                 .zip(&want)
                 .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
                 .fold(0.0, f32::max);
-            assert!(worst < 1.0e-6 * net.mean_rest_len(), "differs by {worst}");
+            assert!(worst < 1.0e-6 * net.mean_rest_len(), "{isa:?} differs by {worst}");
             assert!((p.residual_max - r.residual_max).abs() <= 1.0e-4 * r.residual_max);
         }
     }
