@@ -266,6 +266,13 @@ fn presets_differ_but_share_topology() {
         h.mesh.validate().unwrap();
         assert_eq!(h.mesh.boundary_loops().len(), 4, "{name} openings");
     }
+    for (name, h) in &heads {
+        // Only the mouth corners double as inner corners (48 = 60, 54 = 64).
+        let mut ids = h.landmarks.0.to_vec();
+        ids.sort_unstable();
+        ids.dedup();
+        assert_eq!(ids.len(), 66, "{name}: distinct landmarks at 2k");
+    }
 }
 
 #[test]

@@ -60,6 +60,9 @@ pub fn generate_head(params: &HeadParams, resolution: usize) -> Result<Generated
     Ok(Builder::new(params, layout, base, grid, sculpt).build(resolution))
 }
 
+/// A predicate over vertex ids.
+type Filter<'a> = &'a dyn Fn(usize) -> bool;
+
 /// One of the three openings: the grid row it sits on and its corner columns.
 #[derive(Debug, Clone, Copy)]
 struct Seam {
@@ -335,16 +338,22 @@ impl Builder {
         }
     }
 
-    /// The vertex nearest `target` in the front view among those `ok` accepts.
+    /// The vertex nearest `target` in the front view among those `ok` accepts (vertex 0 if
+    /// none does; see [`Self::nearest_of`] for a fallback).
     fn nearest(&self, mesh: &Mesh, target: Vec2, ok: impl Fn(usize) -> bool) -> u32 {
-        let mut best = (f32::INFINITY, 0u32);
+        self.nearest_of(mesh, target, ok).unwrap_or(0)
+    }
+
+    /// The vertex nearest `target` in the front view among those `ok` accepts, if any.
+    fn nearest_of(&self, mesh: &Mesh, target: Vec2, ok: impl Fn(usize) -> bool) -> Option<u32> {
+        let mut best: Option<(f32, u32)> = None;
         for (v, p) in mesh.positions.iter().enumerate() {
             let d = (Vec2::new(p.x, p.y) - target).length_squared();
-            if d < best.0 && ok(v) {
-                best = (d, v as u32);
+            if best.is_none_or(|b| d < b.0) && ok(v) {
+                best = Some((d, v as u32));
             }
         }
-        best.1
+        best.map(|b| b.1)
     }
 
     fn landmarks(
@@ -423,10 +432,17 @@ impl Builder {
         let ala = self.p.nose_width * 0.5 - 0.45;
         let base_y = l.subnasale_y + 0.2;
         let not_neck = |v: usize| info[v].front > 0.5;
-        ids[31] = self.nearest(mesh, Vec2::new(-ala, base_y + 0.1), not_neck);
-        ids[32] = self.nearest(mesh, Vec2::new(-0.5 * ala, base_y), not_neck);
-        ids[34] = self.nearest(mesh, Vec2::new(0.5 * ala, base_y), not_neck);
-        ids[35] = self.nearest(mesh, Vec2::new(ala, base_y + 0.1), not_neck);
+        // Pairs are picked mirror-wise after the midline point, each distinct from those
+        // before it (at low resolution neighbours would otherwise share a vertex).
+        let mut taken = vec![ids[33]];
+        for (k, x, dy) in [(32, 0.5 * ala, 0.0), (31, ala, 0.1)] {
+            let pair = [k, 66 - k];
+            for (i, sign) in pair.into_iter().zip([-1.0, 1.0]) {
+                let free = |v: usize| not_neck(v) && !taken.contains(&(v as u32));
+                ids[i] = self.nearest(mesh, Vec2::new(sign * x, base_y + dy), free);
+            }
+            taken.extend(pair.map(|i| ids[i]));
+        }
 
         // Eyes from the lid loops (ordered by increasing x, corners included).
         let at = |ring: &[u32], x: f32| -> u32 {
@@ -463,17 +479,50 @@ impl Builder {
         ids[54] = *mouth_upper.last().unwrap_or(&0);
         ids[60] = ids[48];
         ids[64] = ids[54];
-        let upper_side = |v: usize| info[v].side > 0.0 && info[v].sample.upper_vermilion > 0.5 && facing(v);
-        let lower_side = |v: usize| info[v].side < 0.0 && info[v].sample.lower_vermilion > 0.5 && facing(v);
-        let st = l.stomion_y;
-        for (k, x) in [-0.6 * xm, -0.45f32.min(0.3 * xm), 0.0, 0.45f32.min(0.3 * xm), 0.6 * xm]
-            .into_iter()
-            .enumerate()
-        {
-            ids[49 + k] = self.nearest(mesh, Vec2::new(x, st + self.sculpt.upper_border(x)), upper_side);
+        let mut on_seam = vec![false; mesh.vertex_count()];
+        for &v in mouth_upper.iter().chain(mouth_lower) {
+            on_seam[v as usize] = true;
         }
-        for (k, x) in [0.6 * xm, 0.3 * xm, 0.0, -0.3 * xm, -0.6 * xm].into_iter().enumerate() {
-            ids[55 + k] = self.nearest(mesh, Vec2::new(x, st - self.sculpt.lower_border(x)), lower_side);
+        // On the red lip off the seam; at low resolution, where a lip may have no such row,
+        // anywhere off the seam on that side.
+        let upper_side = |v: usize| info[v].side > 0.0 && facing(v) && !on_seam[v];
+        let lower_side = |v: usize| info[v].side < 0.0 && facing(v) && !on_seam[v];
+        let upper_red = |v: usize| upper_side(v) && info[v].sample.upper_vermilion > 0.5;
+        let lower_red = |v: usize| lower_side(v) && info[v].sample.lower_vermilion > 0.5;
+        let st = l.stomion_y;
+        let bow = 0.45f32.min(0.3 * xm);
+        // Upper border: 51 in the midline, then (50, 52) at the bow peaks, then (49, 53);
+        // lower border: 57, then (58, 56), then (59, 55). Mirror pairs, each distinct.
+        let mut taken = Vec::new();
+        for (upper, right, x) in [
+            (true, 51, 0.0),
+            (true, 50, bow),
+            (true, 49, 0.6 * xm),
+            (false, 57, 0.0),
+            (false, 58, 0.3 * xm),
+            (false, 59, 0.6 * xm),
+        ] {
+            let left = if right == 51 || right == 57 {
+                right
+            } else {
+                Landmarks68::mirror(right)
+            };
+            for (i, sign) in [(right, -1.0f32), (left, 1.0)] {
+                let x = sign * x;
+                let (target, red, side): (f32, Filter<'_>, Filter<'_>) = if upper {
+                    (st + self.sculpt.upper_border(x), &upper_red, &upper_side)
+                } else {
+                    (st - self.sculpt.lower_border(x), &lower_red, &lower_side)
+                };
+                let target = Vec2::new(x, target);
+                let own_side = |v: usize| i == right && i == left || mesh.positions[v].x * sign > 1e-4;
+                let free = |v: usize| own_side(v) && !taken.contains(&(v as u32));
+                ids[i] = self
+                    .nearest_of(mesh, target, |v| red(v) && free(v))
+                    .or_else(|| self.nearest_of(mesh, target, |v| side(v) && free(v)))
+                    .unwrap_or(0);
+            }
+            taken.extend([ids[right], ids[left]]);
         }
         let inner_x = 0.4 * xm;
         ids[61] = at(mouth_upper, -inner_x);

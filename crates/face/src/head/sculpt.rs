@@ -179,14 +179,17 @@ impl Sculpt {
         let span = self.lip_span(x);
         let hu = self.upper_border(x).max(0.05);
         let hl = self.lower_border(x).max(0.05);
+        // The bulges use a floor on the border heights so they stay smooth near the corners.
         if y >= st {
             let t = (y - st) / hu;
-            dz += p.lip_fullness * span.powf(0.7) * bump((t - 0.6) / 0.55);
+            let ts = (y - st) / hu.max(0.3);
+            dz += p.lip_fullness * span.powf(0.7) * bump((ts - 0.6) / 0.55);
             dz += 0.05 * span * bump((t - 1.0) / 0.15);
             s.upper_vermilion = if span > 0.0 { smoothstep(1.12, 0.92, t) } else { 0.0 };
         } else {
             let t = (st - y) / hl;
-            dz += 1.05 * p.lip_fullness * span.powf(0.7) * bump((t - 0.5) / 0.6);
+            let ts = (st - y) / hl.max(0.35);
+            dz += 1.05 * p.lip_fullness * span.powf(0.7) * bump((ts - 0.5) / 0.6);
             s.lower_vermilion = if span > 0.0 { smoothstep(1.12, 0.92, t) } else { 0.0 };
         }
         dz -= 0.35 * p.lip_fullness * span.sqrt() * bump((y - st) / 0.2);
