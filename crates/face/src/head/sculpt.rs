@@ -140,7 +140,9 @@ impl Sculpt {
             }
         };
         let t = ((l.nasion_y - y) / (l.nasion_y - l.tip_y)).clamp(0.0, 1.0);
-        let half_width = 0.48 + 0.3 * t.powf(1.5);
+        // The ridge widens down the bridge to the tip, then narrows to the columella.
+        let below_tip = ((l.tip_y - y) / (l.tip_y - l.subnasale_y)).clamp(0.0, 1.0);
+        let half_width = (0.48 + 0.3 * t.powf(1.5)) * (1.0 - 0.5 * below_tip);
         let u = x / half_width;
         let ridge = nose_h * (-(u * u) - 0.25 * u.powi(4)).exp();
         let lobule = 0.28
@@ -150,7 +152,7 @@ impl Sculpt {
         let ala_x = p.nose_width * 0.5 - 0.55;
         let ala_y = l.subnasale_y + 0.5;
         let ala_r = ((ax - ala_x) / 0.55).hypot((y - ala_y) / 0.45);
-        let ala = 0.38 * p.nose_projection * bump(ala_r) * smoothstep(l.subnasale_y - 0.45, l.subnasale_y + 0.25, y);
+        let ala = 0.38 * p.nose_projection * bump(ala_r) * smoothstep(l.subnasale_y - 0.7, l.subnasale_y + 0.15, y);
         let alar_groove = -0.15 * bump((ala_r - 1.25) / 0.25) * smoothstep(ala_y - 0.6, ala_y + 0.1, y);
         let nose = ridge + lobule + ala + alar_groove;
         dz += nose;
@@ -197,7 +199,7 @@ impl Sculpt {
         {
             let top = st + hu + 0.15;
             let w = smoothstep(top, top + 0.3, y) * smoothstep(l.subnasale_y, l.subnasale_y - 0.35, y);
-            dz += w * (0.07 * bump((ax - 0.5) / 0.16) - 0.04 * bump(x / 0.22));
+            dz += w * (0.035 * bump((ax - 0.45) / 0.22) - 0.03 * bump(x / 0.25));
         }
         dz -= 0.22 * bump(x / 2.0) * bump((y - (st - p.lower_vermilion - 0.6)) / 0.35);
 
@@ -219,6 +221,10 @@ impl Sculpt {
         s.eye = eye;
         s.lid_weight = 1.0 - smoothstep(0.6, 1.3, q);
         s.lid_z = c.z + self.lid_radii.z * (1.0 - (q / 1.15).powi(2)).max(0.0).sqrt();
+        // The upper lid crease, where the lid folds under the brow.
+        if y > c.y {
+            s.lid_z -= 0.12 * bump((q - 0.8) / 0.08) * smoothstep(c.y, c.y + 0.5, y);
+        }
         s.dz_features = dz;
         s
     }
