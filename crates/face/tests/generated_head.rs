@@ -287,6 +287,18 @@ fn resolution_scales_the_vertex_count() {
         assert_eq!(h.tissue_depth_cm.len(), h.mesh.vertex_count());
         assert_eq!(h.mesh.boundary_loops().len(), 4);
         assert_eq!(folded_triangles(&h), 0, "{target}: folds");
+        let ear_front = h
+            .mesh
+            .positions
+            .iter()
+            .zip(&h.regions)
+            .filter(|(_, r)| **r == Region::Ear)
+            .map(|(p, _)| p.z)
+            .fold(f32::MIN, f32::max);
+        assert!(
+            h.jaw_hinge.left.z > ear_front + 0.3,
+            "{target}: hinge in front of the ear"
+        );
     }
 }
 

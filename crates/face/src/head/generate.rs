@@ -383,7 +383,8 @@ impl Builder {
                 let turned = if (4..=12).contains(&k) {
                     frontal(v) && p.z > self.base.neck_front_z() + 1.0
                 } else {
-                    facing(v)
+                    // The upper ends sit in front of the ear (the hinge is placed from them).
+                    facing(v) && p.z > self.sculpt.ear_front_z() + 1.5
                 };
                 if !turned
                     || p.y < l.menton_y - 0.5

@@ -229,6 +229,12 @@ impl Sculpt {
         s
     }
 
+    /// Depth of the front edge of the ear (about the tragus).
+    pub(crate) fn ear_front_z(&self) -> f32 {
+        let half_height = 0.5 * (self.l.brow_y - self.l.subnasale_y) + 0.1;
+        self.ear_z + 0.52 * half_height
+    }
+
     /// The ear at side-view point (z, y) (either side): outward displacement (cm) and a
     /// 0..1 mask. A flap standing out more at its back edge, a helix rim, a concha bowl.
     pub(crate) fn ear(&self, z: f32, y: f32) -> (f32, f32) {
