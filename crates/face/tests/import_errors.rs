@@ -144,10 +144,16 @@ fn landmark_json_tolerates_unknown_keys_and_reports_syntax_errors() {
 
 /// A 10 x 10 vertex grid as glTF buffers: positions (f32 x3) then u32 indices.
 fn grid_buffer(bad_index: bool) -> (Vec<u8>, usize, usize) {
+    grid_buffer_with(bad_index, false)
+}
+
+/// As [`grid_buffer`], optionally with a NaN in vertex 7's position.
+fn grid_buffer_with(bad_index: bool, nan: bool) -> (Vec<u8>, usize, usize) {
     let mut bytes = Vec::new();
     for j in 0..10 {
         for i in 0..10 {
-            for c in [i as f32, j as f32, 0.0f32] {
+            let z = if nan && j * 10 + i == 7 { f32::NAN } else { 0.0 };
+            for c in [i as f32, j as f32, z] {
                 bytes.extend_from_slice(&c.to_le_bytes());
             }
         }
@@ -189,11 +195,19 @@ fn gltf_json(uri: Option<&str>, buffer_len: usize, positions_len: usize, index_c
 }
 
 fn write_gltf(name: &str, bad_index: bool, extras: &str) -> PathBuf {
-    let (bytes, positions_len, count) = grid_buffer(bad_index);
+    write_gltf_with(name, grid_buffer(bad_index), extras, "")
+}
+
+/// Writes `buffer` as `name.bin` and a `.gltf` naming it; `node_extras` goes on node 0.
+fn write_gltf_with(name: &str, buffer: (Vec<u8>, usize, usize), extras: &str, node_extras: &str) -> PathBuf {
+    let (bytes, positions_len, count) = buffer;
     let bin = temp(&format!("{name}.bin"));
     std::fs::write(&bin, &bytes).unwrap();
     let bin_name = bin.file_name().unwrap().to_string_lossy().into_owned();
-    let json = gltf_json(Some(&bin_name), bytes.len(), positions_len, count, extras);
+    let json = gltf_json(Some(&bin_name), bytes.len(), positions_len, count, extras).replace(
+        "\"nodes\": [{\"mesh\": 0}]",
+        &format!("\"nodes\": [{{\"mesh\": 0{node_extras}}}]"),
+    );
     write(&format!("{name}.gltf"), &json)
 }
 
@@ -271,4 +285,21 @@ fn gltf_errors_name_the_place() {
         load_gltf(Path::new("/nonexistent/x.glb")),
         Err(ImportError::Io { .. })
     ));
+}
+
+#[test]
+fn gltf_nan_position_names_the_accessor_entry() {
+    let path = write_gltf_with("nan", grid_buffer_with(false, true), "", "");
+    let err = load_gltf(&path).unwrap_err();
+    assert!(
+        matches!(&err, ImportError::NonFinite { place: Place::Item(item), .. } if item.ends_with("POSITION[7]")),
+        "{err:?}"
+    );
+}
+
+#[test]
+fn gltf_landmarks_may_sit_in_node_extras() {
+    let path = write_gltf_with("node-extras", grid_buffer(false), "", &landmark_extras(68));
+    let head = load_gltf(&path).unwrap();
+    assert_eq!(head.landmarks.expect("node extras").0[5], 5);
 }
