@@ -1,6 +1,6 @@
 //! The fast CPU sweep: the reference sweep computed 16 points at a time over the sliced rows, on threads.
 //!
-//! Work is split into tasks of up to 64 slices of 16 points, run on rayon; every task writes
+//! Work is split into tasks of up to 16 slices of 16 points, run on rayon; every task writes
 //! its own points and its own statistics, which are merged in task order, so the result does not depend
 //! on the number of threads.
 //!
@@ -24,7 +24,7 @@ use rayon::prelude::*;
 use std::sync::OnceLock;
 
 /// Slices per rayon task at most: big enough to amortise scheduling, small enough to balance two cores.
-const SLICES_PER_TASK: usize = 64;
+const SLICES_PER_TASK: usize = 16;
 
 /// Slices per task for a net of `slices` slices: small nets are cut into at least 8 tasks so that
 /// several threads share them. Depends on the net only, so the statistics do not depend on the threads.
@@ -296,7 +296,7 @@ mod avx512 {
     /// A task's statistics, lane by lane.
     struct Acc {
         residual_max: __m512,
-        move_max: __m512,
+        move_sq_max: __m512,
         sq_lo: __m512d,
         sq_hi: __m512d,
         non_finite: Option<u32>,
@@ -414,7 +414,7 @@ mod avx512 {
     ) -> SweepStats {
         let mut acc = Acc {
             residual_max: _mm512_setzero_ps(),
-            move_max: _mm512_setzero_ps(),
+            move_sq_max: _mm512_setzero_ps(),
             sq_lo: _mm512_setzero_pd(),
             sq_hi: _mm512_setzero_pd(),
             non_finite: None,
@@ -488,7 +488,7 @@ mod avx512 {
         SweepStats {
             residual_max: _mm512_reduce_max_ps(acc.residual_max),
             residual_sq: sq.iter().sum(),
-            move_max: _mm512_reduce_max_ps(acc.move_max),
+            move_max: _mm512_reduce_max_ps(acc.move_sq_max).sqrt(),
             non_finite: acc.non_finite,
         }
     }
@@ -652,15 +652,19 @@ mod avx512 {
         let guard = _mm512_mul_ps(_mm512_set1_ps(0.5), min_slack);
         let step_len = _mm512_sqrt_ps(dot!(sx, sy, sz, sx, sy, sz));
         let guarded = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(step_len, guard);
-        let shrink = _mm512_div_ps(guard, step_len);
-        sx = _mm512_mask_mul_ps(sx, guarded, sx, shrink);
-        sy = _mm512_mask_mul_ps(sy, guarded, sy, shrink);
-        sz = _mm512_mask_mul_ps(sz, guarded, sz, shrink);
+        if guarded != 0 {
+            // Rare (a move that would overstretch an arc): spare the divider otherwise.
+            let shrink = _mm512_div_ps(guard, step_len);
+            sx = _mm512_mask_mul_ps(sx, guarded, sx, shrink);
+            sy = _mm512_mask_mul_ps(sy, guarded, sy, shrink);
+            sz = _mm512_mask_mul_ps(sz, guarded, sz, shrink);
+        }
         let (wx, wy, wz) = project_floor!(_mm512_add_ps(xx, sx), _mm512_add_ps(xy, sy), _mm512_add_ps(xz, sz));
 
         // `SweepStats::record` for the free lanes.
         let (mx, my, mz) = (_mm512_sub_ps(wx, xx), _mm512_sub_ps(wy, xy), _mm512_sub_ps(wz, xz));
-        let moved = _mm512_sqrt_ps(dot!(mx, my, mz, mx, my, mz));
+        // The square root is monotonic, so the largest move is the root of the largest squared move.
+        let moved_sq = dot!(mx, my, mz, mx, my, mz);
         let inf = _mm512_set1_ps(f32::INFINITY);
         let finite = _mm512_cmp_ps_mask::<_CMP_LT_OQ>(_mm512_abs_ps(wx), inf)
             & _mm512_cmp_ps_mask::<_CMP_LT_OQ>(_mm512_abs_ps(wy), inf)
@@ -673,7 +677,7 @@ mod avx512 {
         }
         let good = free & finite;
         acc.residual_max = _mm512_mask_max_ps(acc.residual_max, good, acc.residual_max, residual);
-        acc.move_max = _mm512_mask_max_ps(acc.move_max, good, acc.move_max, moved);
+        acc.move_sq_max = _mm512_mask_max_ps(acc.move_sq_max, good, acc.move_sq_max, moved_sq);
         let r = _mm512_maskz_mov_ps(good, residual);
         let r_lo = _mm512_cvtps_pd(_mm512_castps512_ps256(r));
         let r_hi = _mm512_cvtps_pd(_mm256_castpd_ps(_mm512_extractf64x4_pd::<1>(_mm512_castps_pd(r))));
