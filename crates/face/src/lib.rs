@@ -14,6 +14,7 @@ pub mod head;
 pub mod import;
 pub mod landmarks;
 pub mod mesh;
+pub mod rig;
 
 pub use error::{ExportError, HeadError, ImportError, Place};
 pub use export::{save_obj, write_obj};
@@ -24,3 +25,4 @@ pub use head::{
 pub use import::{ImportedHead, load_gltf, load_head, load_landmarks_json, load_obj, parse_obj};
 pub use landmarks::Landmarks68;
 pub use mesh::{Aabb, Mesh, compute_normals};
+pub use rig::{Face, FaceFrame, MuscleLayout, RigConfig, RigError, RigInput};

@@ -15,6 +15,9 @@ use crate::muscle::{MuscleKind, fiber_pull};
 use crate::net::{FloorRecord, NO_BODY, NO_FLOOR, TensionNet};
 use glam::Vec3;
 
+/// Sweeps without a 1% improvement of the best residual after which acceleration is switched off.
+const STALL_SWEEPS: u32 = 400;
+
 /// Which implementation runs the relaxation sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Backend {
@@ -512,6 +515,10 @@ impl Solver {
         let mut first_residual = None;
         let mut last_norm = 0.0f64;
         let mut last_residual = f32::INFINITY;
+        // Chebyshev can fall into a slow cycle where constraints switch on and off; when the best
+        // residual has not improved for a while, the rest of the solve runs plain (damped) Jacobi.
+        let mut best = f32::INFINITY;
+        let mut since_best = 0u32;
         let mut report = SolveReport {
             converged: false,
             sweeps: 0,
@@ -519,7 +526,7 @@ impl Solver {
             largest_move_cm: 0.0,
         };
         for sweep in 0..max_sweeps {
-            let accelerating = since_restart >= delay && rho.is_some();
+            let accelerating = since_restart >= delay && rho.is_some() && since_best < STALL_SWEEPS;
             if accelerating {
                 let r2 = rho.unwrap_or(0.0).powi(2);
                 omega = if since_restart == delay {
@@ -546,6 +553,15 @@ impl Solver {
                     largest_move_cm: stats.move_max,
                     growth,
                 });
+            }
+            if stats.residual_max < 0.99 * best {
+                best = stats.residual_max;
+                since_best = 0;
+            } else if since_best < STALL_SWEEPS {
+                since_best += 1;
+                if since_best == STALL_SWEEPS {
+                    self.prev.copy_from_slice(&self.x);
+                }
             }
             let norm = stats.residual_sq.sqrt();
             if !accelerating && auto_rho && since_restart + 1 == delay && last_norm > 0.0 {

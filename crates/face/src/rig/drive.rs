@@ -1,0 +1,249 @@
+//! Driving a rigged face with FACS: AU sets and timelines become muscle status (and rigid status for
+//! the jaw, lids, head and eyes), applied to the tension net in increments.
+
+use super::build::{RigConfig, RigMap, build_net};
+use super::layout::MuscleLayout;
+use super::{RigError, RigInput};
+use crate::{Landmarks68, compute_normals};
+use facs::{AuSet, IntensityScale, Muscle, MuscleStatus, MuscleTable, RigidStatus, Side, Timeline};
+use glam::{Quat, Vec3};
+use tension_core::{Increment, IncrementPolicy, Solver, SolverConfig, StatusChange};
+
+/// One frame of a face being driven.
+#[derive(Debug, Clone, Copy)]
+pub struct FaceFrame<'a> {
+    /// Index of the frame within this drive call (0-based).
+    pub index: usize,
+    /// The muscle status of this frame.
+    pub muscles: &'a MuscleStatus,
+    /// The rigid status of this frame.
+    pub rigid: &'a RigidStatus,
+    /// The solver's report for it.
+    pub increment: Increment,
+}
+
+/// A rigged face: its tension net in a solver, the map from FACS muscles to net muscles, and the
+/// FACS tables that turn AUs into muscle status.
+#[derive(Debug, Clone)]
+pub struct Face {
+    solver: Solver,
+    map: RigMap,
+    triangles: Vec<[u32; 3]>,
+    landmarks: Landmarks68,
+    vertex_count: usize,
+    table: MuscleTable,
+    scale: IntensityScale,
+    muscles: MuscleStatus,
+    rigid: RigidStatus,
+    increments: u32,
+}
+
+impl Face {
+    /// Rigs a head with a muscle layout.
+    pub fn new(input: RigInput, layout: &MuscleLayout, config: &RigConfig, solver: SolverConfig) -> Result<Face, RigError> {
+        let (net, map) = build_net(&input, layout, config)?;
+        let mut solver = Solver::new(net, solver);
+        solver.solve()?;
+        Ok(Face {
+            solver,
+            map,
+            triangles: input.mesh.triangles.clone(),
+            landmarks: *input.landmarks,
+            vertex_count: input.mesh.positions.len(),
+            table: MuscleTable::default(),
+            scale: IntensityScale::default(),
+            muscles: MuscleStatus::new(),
+            rigid: RigidStatus::default(),
+            increments: 4,
+        })
+    }
+
+    /// The solver settings a face uses by default: the parallel backend, converged when the largest
+    /// move is below 5e-4 of the mean arc length (about a micrometre on a head).
+    pub fn default_solver_config() -> SolverConfig {
+        SolverConfig { backend: tension_core::Backend::Parallel, tolerance: 5.0e-4, ..SolverConfig::default() }
+    }
+
+    /// Increments per change (default 4).
+    pub fn set_increments(&mut self, n: u32) {
+        self.increments = n.max(1);
+    }
+    /// Replaces the AU-to-muscle table (e.g. one loaded from the editor's JSON).
+    pub fn set_table(&mut self, table: MuscleTable) {
+        self.table = table;
+    }
+    /// Replaces the intensity scale.
+    pub fn set_intensity_scale(&mut self, scale: IntensityScale) {
+        self.scale = scale;
+    }
+    /// The rig's map (muscle ids, bodies, fibers).
+    pub fn rig(&self) -> &RigMap {
+        &self.map
+    }
+    /// The solver (its net and state).
+    pub fn solver(&self) -> &Solver {
+        &self.solver
+    }
+    /// The muscle status now.
+    pub fn muscle_status(&self) -> &MuscleStatus {
+        &self.muscles
+    }
+    /// The rigid status now.
+    pub fn rigid_status(&self) -> &RigidStatus {
+        &self.rigid
+    }
+    /// Number of skin vertices (the mesh's).
+    pub fn vertex_count(&self) -> usize {
+        self.vertex_count
+    }
+    /// The mesh triangles.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+    /// The landmarks (vertex ids).
+    pub fn landmarks(&self) -> &Landmarks68 {
+        &self.landmarks
+    }
+
+    /// Skin positions now, in the mesh's vertex order, cm.
+    pub fn skin_positions(&self) -> Vec<Vec3> {
+        let mut out = vec![Vec3::ZERO; self.vertex_count];
+        self.write_skin_positions(&mut out);
+        out
+    }
+    /// Writes skin positions into `out` (at most `vertex_count` entries).
+    pub fn write_skin_positions(&self, out: &mut [Vec3]) {
+        for (o, p) in out.iter_mut().zip(self.solver.positions()) {
+            *o = Vec3::from_slice(p);
+        }
+    }
+    /// Writes area-weighted skin normals for `positions` into `out`.
+    pub fn write_skin_normals(&self, positions: &[Vec3], out: &mut [Vec3]) {
+        compute_normals(positions, &self.triangles, out);
+    }
+    /// The 68 landmarks' positions now.
+    pub fn landmark_positions(&self) -> [Vec3; 68] {
+        std::array::from_fn(|i| self.solver.position(self.landmarks.0[i]))
+    }
+
+    /// The head's rigid rotation for the head AUs (51-58): yaw, pitch, roll at 1 = 30 degrees.
+    pub fn head_rotation(&self) -> Quat {
+        let r = 30f32.to_radians();
+        Quat::from_euler(glam::EulerRot::YXZ, self.rigid.head_yaw * r, self.rigid.head_pitch * r, self.rigid.head_roll * r)
+    }
+    /// The eyes' rotation for the eye AUs (61-66): yaw and pitch at 1 = 30 degrees.
+    pub fn eye_rotation(&self) -> Quat {
+        let r = 30f32.to_radians();
+        Quat::from_euler(glam::EulerRot::YXZ, self.rigid.eyes_yaw * r, self.rigid.eyes_pitch * r, 0.0)
+    }
+
+    fn change_to(&self, m: &MuscleStatus, r: &RigidStatus) -> StatusChange {
+        let mut change = StatusChange::default();
+        for (&(muscle, side), &id) in &self.map.muscles {
+            change.activations.push((id, m.get(muscle, side).clamp(0.0, 1.0)));
+        }
+        if let Some(jaw) = self.map.jaw_body {
+            change.hinge_angles.push((jaw, r.jaw_open.clamp(0.0, 1.0) * self.map.jaw_max_rad));
+        }
+        for (e, side) in [(0usize, Side::Right), (1, Side::Left)] {
+            let radius = self.map.lid_radius[e];
+            let close = r.eyelid_closure.get(side).clamp(0.0, 1.0) * self.map.lid_close_rad[e];
+            let raise = m.get(Muscle::LevatorPalpebraeSuperioris, side) * self.map.lid_raise_cm / radius;
+            let tighten = m.get(Muscle::OrbicularisOculiPalpebral, side) * self.map.lid_tighten_cm / radius;
+            let cheek = m.get(Muscle::OrbicularisOculiOrbital, side) * 0.6 * self.map.lid_tighten_cm / radius;
+            // Upper margin: down to close (positive), up to raise; lower margin rises to meet it.
+            let upper = 0.85 * close - raise + 0.3 * tighten;
+            let lower = -(0.15 * close + tighten + cheek);
+            if let Some(u) = self.map.lid_bodies[e][0] {
+                change.hinge_angles.push((u, upper));
+            }
+            if let Some(l) = self.map.lid_bodies[e][1] {
+                change.hinge_angles.push((l, lower));
+            }
+        }
+        change
+    }
+
+    /// Moves the face to a muscle and rigid status in the configured number of increments, calling
+    /// `on_frame` after each increment.
+    pub fn apply_status(
+        &mut self,
+        muscles: &MuscleStatus,
+        rigid: &RigidStatus,
+        mut on_frame: impl FnMut(&Face, &FaceFrame),
+    ) -> Result<Vec<Increment>, RigError> {
+        let change = self.change_to(muscles, rigid);
+        let n = self.increments;
+        let start = (self.muscles.clone(), self.rigid.clone());
+        let mut frames = Vec::new();
+        let mut it = tension_core::Increments::new(&mut self.solver, &change, n, IncrementPolicy::Converge)?;
+        let mut k = 0usize;
+        let mut reports = Vec::new();
+        while let Some(inc) = it.next() {
+            let inc = inc?;
+            k += 1;
+            let t = k as f32 / n as f32;
+            frames.push((start.0.lerp(muscles, t), lerp_rigid(&start.1, rigid, t), inc));
+            reports.push(inc);
+        }
+        self.muscles = muscles.clone();
+        self.rigid = rigid.clone();
+        // Frames are reported after the solver is released, from the increments' statuses and reports.
+        for (i, (m, r, inc)) in frames.iter().enumerate() {
+            on_frame(self, &FaceFrame { index: i, muscles: m, rigid: r, increment: *inc });
+        }
+        Ok(reports)
+    }
+
+    /// The muscle and rigid status an AU set asks for, through this face's tables.
+    pub fn status_for(&self, aus: &AuSet) -> (MuscleStatus, RigidStatus) {
+        aus.to_status(&self.table, &self.scale)
+    }
+
+    /// Poses the face to an AU set given in FACS notation (or an emotion name), from the current state.
+    pub fn pose(&mut self, notation: &str) -> Result<Vec<Increment>, RigError> {
+        let aus = AuSet::parse(notation).map_err(|e| RigError::Facs(e.to_string()))?;
+        let (m, r) = self.status_for(&aus);
+        self.apply_status(&m, &r, |_, _| {})
+    }
+
+    /// Back to neutral.
+    pub fn relax(&mut self) -> Result<(), RigError> {
+        self.apply_status(&MuscleStatus::new(), &RigidStatus::default(), |_, _| {})?;
+        Ok(())
+    }
+
+    /// Plays a timeline at `fps`, one solve per frame (warm-started), calling `on_frame` with each.
+    pub fn play(&mut self, timeline: &Timeline, fps: f64, mut on_frame: impl FnMut(&Face, &FaceFrame)) -> Result<usize, RigError> {
+        let saved = self.increments;
+        self.increments = 1;
+        let mut count = 0;
+        for (i, t) in timeline.frame_times(fps).enumerate() {
+            let (m, r) = timeline.sample_status(t, &self.table, &self.scale);
+            let res = self.apply_status(&m, &r, |face, f| on_frame(face, &FaceFrame { index: i, ..*f }));
+            if let Err(e) = res {
+                self.increments = saved;
+                return Err(e);
+            }
+            count += 1;
+        }
+        self.increments = saved;
+        Ok(count)
+    }
+}
+
+fn lerp_rigid(a: &RigidStatus, b: &RigidStatus, t: f32) -> RigidStatus {
+    let mut out = b.clone();
+    let l = |x: f32, y: f32| x + (y - x) * t;
+    out.jaw_open = l(a.jaw_open, b.jaw_open);
+    out.lips_part = l(a.lips_part, b.lips_part);
+    out.head_yaw = l(a.head_yaw, b.head_yaw);
+    out.head_pitch = l(a.head_pitch, b.head_pitch);
+    out.head_roll = l(a.head_roll, b.head_roll);
+    out.eyes_yaw = l(a.eyes_yaw, b.eyes_yaw);
+    out.eyes_pitch = l(a.eyes_pitch, b.eyes_pitch);
+    for side in [Side::Left, Side::Right] {
+        out.eyelid_closure.set(side, l(a.eyelid_closure.get(side), b.eyelid_closure.get(side)));
+    }
+    out
+}

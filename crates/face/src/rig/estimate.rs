@@ -1,0 +1,238 @@
+//! Rig hints for heads that do not bring their own: soft-tissue depth, jaw weights, the jaw hinge,
+//! eyelid margins and eyeball centres, estimated from the mesh and its 68 landmarks.
+//!
+//! Tissue depths are interpolated between forensic soft-tissue sites (shared/reference/anatomy.md
+//! section 3, mostly Rhine 1983 via Taylor 2001), placed relative to the landmarks.
+
+use crate::{EyeLids, JawHinge, Landmarks68, Mesh};
+use glam::Vec3;
+
+/// Biocular width L36-L45 over the 9.6 cm average: the head's scale factor.
+pub fn head_scale(lm: &[Vec3; 68]) -> f32 {
+    ((lm[36] - lm[45]).length() / 9.6).max(1.0e-3)
+}
+
+fn mean(lm: &[Vec3; 68], ids: &[usize]) -> Vec3 {
+    ids.iter().map(|&i| lm[i]).sum::<Vec3>() / ids.len() as f32
+}
+
+/// Soft-tissue sites: `(position, depth in cm)` for one head, both sides.
+pub fn tissue_sites(lm: &[Vec3; 68]) -> Vec<(Vec3, f32)> {
+    let s = head_scale(lm);
+    let up = Vec3::Y * s;
+    let mut sites = vec![
+        (mean(lm, &[21, 22]), 0.45),                 // glabella
+        (mean(lm, &[21, 22]) + up * 1.5, 0.45),      // supraglabella
+        (lm[27], 0.65),                              // nasion
+        (mean(lm, &[28, 29]), 0.28),                 // rhinion
+        (lm[30], 0.35),                              // nose tip (cartilage, thin)
+        (lm[33], 1.2),                               // subnasale region (capped: columella is not bone-backed)
+        ((lm[33] + lm[51]) * 0.5, 1.05),             // mid-philtrum
+        (lm[51], 1.15),                              // upper lip
+        (lm[57], 1.25),                              // lower lip
+        ((lm[57] + lm[8]) * 0.5, 1.05),              // chin-lip fold
+        (lm[8] + up * 1.0, 1.2),                     // pogonion
+        (lm[8], 0.75),                               // menton
+    ];
+    for side in [0usize, 1] {
+        let m = |i: usize| if side == 0 { i } else { Landmarks68::mirror(i) };
+        let out = if side == 0 { -Vec3::X } else { Vec3::X } * s;
+        sites.extend([
+            (lm[m(19)] + up * 3.0, 0.42),                      // frontal eminence
+            (lm[m(19)] + up * 0.5, 0.75),                      // supraorbital
+            (mean(lm, &[m(40), m(41)]) - up * 0.9, 0.62),      // infraorbital rim
+            (lm[m(36)] + out * 1.0, 1.05),                     // lateral orbit
+            (lm[m(41)] - up * 2.5, 1.25),                      // inferior malar
+            (lm[m(1)], 0.72),                                  // zygomatic arch
+            ((lm[m(2)] + lm[m(3)]) * 0.5, 1.75),               // mid-masseter
+            (lm[m(4)], 1.15),                                  // gonion
+            (mean(lm, &[m(37), m(38)]), 0.3),                  // upper lid over the eyeball
+            (mean(lm, &[m(40), m(41)]), 0.3),                  // lower lid
+        ]);
+    }
+    sites
+}
+
+/// Soft-tissue depth per vertex, cm: Gaussian-weighted mean of the sites, tending to 0.55 cm (scalp)
+/// far from all of them.
+pub fn estimate_tissue_depth(positions: &[Vec3], lm: &[Vec3; 68]) -> Vec<f32> {
+    let sites = tissue_sites(lm);
+    let sigma = 1.4 * head_scale(lm);
+    let inv = 1.0 / (2.0 * sigma * sigma);
+    positions
+        .iter()
+        .map(|p| {
+            let (mut wsum, mut dsum) = (0.02f32, 0.02 * 0.55);
+            for (q, d) in &sites {
+                let w = (-(*p - *q).length_squared() * inv).exp();
+                wsum += w;
+                dsum += w * d;
+            }
+            dsum / wsum
+        })
+        .collect()
+}
+
+fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// The jaw line's height under `x`, from the landmarks 0-16.
+fn jaw_line_y(lm: &[Vec3; 68], x: f32) -> f32 {
+    let pts: Vec<Vec3> = (0..17).map(|i| lm[i]).collect();
+    if x <= pts[0].x {
+        return pts[0].y;
+    }
+    for w in pts.windows(2) {
+        if x <= w[1].x {
+            let t = (x - w[0].x) / (w[1].x - w[0].x).max(1.0e-6);
+            return w[0].y + (w[1].y - w[0].y) * t;
+        }
+    }
+    pts[16].y
+}
+
+/// How much each vertex follows the jaw: 1 on the chin and lower lip, 0 above the mouth and on the neck.
+pub fn estimate_jaw_weights(positions: &[Vec3], lm: &[Vec3; 68], hinge: &JawHinge) -> Vec<f32> {
+    let s = head_scale(lm);
+    let mouth_y = (lm[62].y + lm[66].y) * 0.5;
+    let front_z = hinge.centre().z - 0.5 * s;
+    positions
+        .iter()
+        .map(|p| {
+            let below_mouth = smoothstep(0.0, 0.6 * s, mouth_y - p.y);
+            let above_jawline = smoothstep(-0.8 * s, 0.4 * s, p.y - jaw_line_y(lm, p.x));
+            let in_front = smoothstep(front_z - 0.5 * s, front_z + 1.0 * s, p.z);
+            below_mouth * above_jawline * in_front
+        })
+        .collect()
+}
+
+/// The jaw hinge after anatomy.md section 4: at L0/L16 height, 1 cm behind and 1.75 cm medial of them.
+pub fn estimate_jaw_hinge(lm: &[Vec3; 68]) -> JawHinge {
+    let s = head_scale(lm);
+    JawHinge { right: lm[0] + Vec3::new(1.75, 0.0, -1.0) * s, left: lm[16] + Vec3::new(-1.75, 0.0, -1.0) * s }
+}
+
+/// Eyeball centres, [right, left]: 1.2 cm (scaled) behind the middle of each eye's landmarks.
+pub fn estimate_eye_centres(lm: &[Vec3; 68]) -> [Vec3; 2] {
+    let s = head_scale(lm);
+    let c = |ids: &[usize]| mean(lm, ids) - Vec3::Z * 1.1 * s;
+    [c(&[36, 37, 38, 39, 40, 41]), c(&[42, 43, 44, 45, 46, 47])]
+}
+
+/// Lid margins from the mesh's eye openings: the boundary loop nearest each eye's landmarks, split at
+/// the corners into the part above and below the corner line. `None` where the mesh has no opening.
+pub fn find_lids(mesh: &Mesh, lm: &[Vec3; 68]) -> Option<[EyeLids; 2]> {
+    let loops = mesh.boundary_loops();
+    let s = head_scale(lm);
+    let mut out = Vec::new();
+    for (outer, inner, ids) in [(36usize, 39usize, [36, 37, 38, 39, 40, 41]), (45, 42, [42, 43, 44, 45, 46, 47])] {
+        let centre = mean(lm, &ids);
+        let best = loops
+            .iter()
+            .filter(|l| l.len() >= 6)
+            .map(|l| {
+                let c = l.iter().map(|&v| mesh.positions[v as usize]).sum::<Vec3>() / l.len() as f32;
+                ((c - centre).length(), l)
+            })
+            .filter(|(d, _)| *d < 1.0 * s)
+            .min_by(|a, b| a.0.total_cmp(&b.0))?
+            .1;
+        let nearest = |target: Vec3| {
+            best.iter().enumerate().min_by(|a, b| {
+                (mesh.positions[*a.1 as usize] - target).length().total_cmp(&(mesh.positions[*b.1 as usize] - target).length())
+            })
+        };
+        let (ia, _) = nearest(lm[outer])?;
+        let (ib, _) = nearest(lm[inner])?;
+        let n = best.len();
+        let walk = |from: usize, to: usize| {
+            let mut v = vec![best[from]];
+            let mut k = from;
+            while k != to {
+                k = (k + 1) % n;
+                v.push(best[k]);
+            }
+            v
+        };
+        let (a, b) = (walk(ia, ib), walk(ib, ia));
+        let avg_y = |v: &Vec<u32>| v.iter().map(|&i| mesh.positions[i as usize].y).sum::<f32>() / v.len() as f32;
+        let (mut upper, mut lower) = if avg_y(&a) > avg_y(&b) { (a, b) } else { (b, a) };
+        upper.sort_by(|p, q| mesh.positions[*p as usize].x.total_cmp(&mesh.positions[*q as usize].x));
+        lower.sort_by(|p, q| mesh.positions[*p as usize].x.total_cmp(&mesh.positions[*q as usize].x));
+        out.push(EyeLids { upper, lower });
+    }
+    let left = out.pop()?;
+    let right = out.pop()?;
+    Some([right, left])
+}
+
+/// Shortest path along mesh edges from vertex `a` to vertex `b` (both included), or `None` if they
+/// are not connected.
+pub fn edge_path(mesh: &Mesh, a: u32, b: u32) -> Option<Vec<u32>> {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    let n = mesh.positions.len();
+    let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for e in mesh.edges() {
+        adj[e[0] as usize].push(e[1]);
+        adj[e[1] as usize].push(e[0]);
+    }
+    let mut dist = vec![f32::INFINITY; n];
+    let mut prev = vec![u32::MAX; n];
+    let mut heap = BinaryHeap::new();
+    dist[a as usize] = 0.0;
+    heap.push(Reverse((0u64, a)));
+    while let Some(Reverse((dk, v))) = heap.pop() {
+        let d = f32::from_bits(dk as u32);
+        if v == b {
+            break;
+        }
+        if d > dist[v as usize] {
+            continue;
+        }
+        for &w in &adj[v as usize] {
+            let nd = d + (mesh.positions[v as usize] - mesh.positions[w as usize]).length();
+            if nd < dist[w as usize] {
+                dist[w as usize] = nd;
+                prev[w as usize] = v;
+                heap.push(Reverse((nd.to_bits() as u64, w)));
+            }
+        }
+    }
+    if !dist[b as usize].is_finite() {
+        return None;
+    }
+    let mut path = vec![b];
+    let mut v = b;
+    while v != a {
+        v = prev[v as usize];
+        path.push(v);
+    }
+    path.reverse();
+    Some(path)
+}
+
+/// Lid margins through the eye landmarks: the upper margin along the mesh from the outer corner
+/// through L37, L38 to the inner corner, the lower one back through L40, L41 (mirrored for the left
+/// eye). Each is sorted by x and includes both corners.
+pub fn lids_through_landmarks(mesh: &Mesh, lm: &Landmarks68) -> Option<[EyeLids; 2]> {
+    let chain = |ids: &[usize]| -> Option<Vec<u32>> {
+        let mut out: Vec<u32> = Vec::new();
+        for w in ids.windows(2) {
+            let seg = edge_path(mesh, lm.0[w[0]], lm.0[w[1]])?;
+            for v in seg {
+                if out.last() != Some(&v) && !out.contains(&v) {
+                    out.push(v);
+                }
+            }
+        }
+        out.sort_by(|p, q| mesh.positions[*p as usize].x.total_cmp(&mesh.positions[*q as usize].x));
+        Some(out)
+    };
+    let right = EyeLids { upper: chain(&[36, 37, 38, 39])?, lower: chain(&[39, 40, 41, 36])? };
+    let left = EyeLids { upper: chain(&[42, 43, 44, 45])?, lower: chain(&[45, 46, 47, 42])? };
+    Some([right, left])
+}

@@ -1,0 +1,258 @@
+//! The muscle layout file: where each muscle of the face lies, written relative to the 68 landmarks
+//! so one layout transfers to any head whose landmarks are known.
+//!
+//! A position is `{"at": [landmarks...], "offset": [dx, dy, dz]}`: the mean of the listed iBUG-68
+//! landmarks plus an offset in cm, scaled by the head's `scale` distance (by default the biocular
+//! width L36-L45) over `reference_cm`. Entries describe the subject's right side (x < 0) and are
+//! mirrored to the left (landmarks mirrored, x negated) unless marked `"midline": true`. Several
+//! entries of one muscle add fibers to the same muscle. See `assets/face/muscles.json`.
+
+use facs::Muscle;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A landmark-relative position.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Anchor {
+    /// iBUG-68 landmark indices whose mean is the base point.
+    pub at: Vec<usize>,
+    /// Offset from the base point, cm at the reference scale.
+    #[serde(default)]
+    pub offset: [f32; 3],
+}
+
+/// How a muscle pulls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LayoutKind {
+    /// Fibers from an insertion on the skin towards an origin on bone.
+    Linear,
+    /// A ring of fibers pulling towards its centre within its plane.
+    Sphincter,
+}
+
+/// One layout entry: some or all fibers of one muscle on one side.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MuscleEntry {
+    /// Which muscle (the facs crate's snake_case name).
+    pub muscle: Muscle,
+    /// Linear or sphincter.
+    pub kind: LayoutKind,
+    /// Where the fibers pull towards (linear).
+    #[serde(default)]
+    pub origin: Option<Anchor>,
+    /// Where the fibers insert in the skin (linear).
+    #[serde(default)]
+    pub insertion: Option<Anchor>,
+    /// Ring centre (sphincter).
+    #[serde(default)]
+    pub centre: Option<Anchor>,
+    /// Ring semi-axes along x and y, cm at the reference scale (sphincter).
+    #[serde(default)]
+    pub semi_axes_cm: Option<[f32; 2]>,
+    /// Ring plane normal (sphincter); default +z.
+    #[serde(default)]
+    pub normal: Option<[f32; 3]>,
+    /// Number of fibers.
+    pub fibers: u32,
+    /// Width over which a linear muscle's insertions are spread, across the pull, cm.
+    #[serde(default)]
+    pub spread_cm: f32,
+    /// Skin points within this distance of a fiber's insertion are its heads, cm.
+    pub head_radius_cm: f32,
+    /// Total peak pull of the entry's fibers at activation 1, force units.
+    pub max_force: f32,
+    /// An unpaired muscle on the midline (not mirrored).
+    #[serde(default)]
+    pub midline: bool,
+    /// Free text.
+    #[serde(default)]
+    pub note: Option<String>,
+}
+
+/// The distance the layout's offsets scale with.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayoutScale {
+    /// First landmark.
+    pub from: usize,
+    /// Second landmark.
+    pub to: usize,
+    /// Their distance on the head the offsets were written for, cm.
+    pub reference_cm: f32,
+}
+
+/// Jaw kinematics: AUs 26/27 turn the jaw hinge.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JawLayout {
+    /// Hinge angle at full opening (jaw_open = 1, AU 27E), degrees.
+    pub max_open_deg: f32,
+    /// The muscles that drive the hinge (documentation: they act through the facs rigid status).
+    #[serde(default)]
+    pub drivers: Vec<Muscle>,
+}
+
+/// Eyelid kinematics: the lid margins turn about the eyeball centre.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LidLayout {
+    /// How far the upper margin rises at full levator palpebrae (AU 5E), cm.
+    pub raise_cm: f32,
+    /// How far the lower margin rises at full palpebral orbicularis (AU 7E), cm.
+    pub tighten_cm: f32,
+}
+
+/// A whole muscle layout file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MuscleLayout {
+    /// Format tag, `tension-muscle-layout/1`.
+    pub format: String,
+    /// Free text.
+    #[serde(default)]
+    pub about: Option<String>,
+    /// The scale distance.
+    pub scale: LayoutScale,
+    /// Jaw kinematics.
+    pub jaw: JawLayout,
+    /// Eyelid kinematics.
+    pub lids: LidLayout,
+    /// The muscles.
+    pub muscles: Vec<MuscleEntry>,
+}
+
+/// The format tag this version reads.
+pub const LAYOUT_FORMAT: &str = "tension-muscle-layout/1";
+
+/// The default layout, shipped in `assets/face/muscles.json`.
+pub const DEFAULT_LAYOUT_JSON: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/face/muscles.json"));
+
+/// A layout that cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum LayoutError {
+    /// The file could not be read.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The JSON is malformed or a field has the wrong type or value.
+    #[error("{file}: line {line}, column {column}: {message}")]
+    Json {
+        /// The file, or `<string>`.
+        file: String,
+        /// Line.
+        line: usize,
+        /// Column.
+        column: usize,
+        /// serde's message, which names the field.
+        message: String,
+    },
+    /// A value is out of range.
+    #[error("{file}: muscles[{entry}] ({muscle}): {why}")]
+    Invalid {
+        /// The file.
+        file: String,
+        /// Entry index, or usize::MAX for top-level fields.
+        entry: usize,
+        /// The muscle's name.
+        muscle: String,
+        /// What is wrong.
+        why: String,
+    },
+}
+
+impl MuscleLayout {
+    /// The default layout (`assets/face/muscles.json`, compiled in).
+    pub fn default_layout() -> Result<MuscleLayout, LayoutError> {
+        Self::from_json_str(DEFAULT_LAYOUT_JSON, "assets/face/muscles.json")
+    }
+
+    /// Reads a layout file.
+    pub fn load(path: &Path) -> Result<MuscleLayout, LayoutError> {
+        let text = std::fs::read_to_string(path).map_err(|source| LayoutError::Io { path: path.to_path_buf(), source })?;
+        Self::from_json_str(&text, &path.display().to_string())
+    }
+
+    /// Parses and validates a layout; `file` names it in errors.
+    pub fn from_json_str(text: &str, file: &str) -> Result<MuscleLayout, LayoutError> {
+        let layout: MuscleLayout = serde_json::from_str(text).map_err(|e| LayoutError::Json {
+            file: file.to_string(),
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })?;
+        layout.validate(file)?;
+        Ok(layout)
+    }
+
+    fn validate(&self, file: &str) -> Result<(), LayoutError> {
+        let top = |why: String| LayoutError::Invalid { file: file.into(), entry: usize::MAX, muscle: "-".into(), why };
+        if self.format != LAYOUT_FORMAT {
+            return Err(top(format!("format must be \"{LAYOUT_FORMAT}\", got \"{}\"", self.format)));
+        }
+        if self.scale.from >= 68 || self.scale.to >= 68 || self.scale.from == self.scale.to {
+            return Err(top("scale.from and scale.to must be two different landmarks 0-67".into()));
+        }
+        if !(self.scale.reference_cm.is_finite() && self.scale.reference_cm > 0.0) {
+            return Err(top("scale.reference_cm must be positive".into()));
+        }
+        if !(self.jaw.max_open_deg.is_finite() && (0.0..=60.0).contains(&self.jaw.max_open_deg)) {
+            return Err(top("jaw.max_open_deg must be in [0, 60]".into()));
+        }
+        if !(self.lids.raise_cm.is_finite() && self.lids.tighten_cm.is_finite() && self.lids.raise_cm >= 0.0 && self.lids.tighten_cm >= 0.0) {
+            return Err(top("lids.raise_cm and lids.tighten_cm must be finite and non-negative".into()));
+        }
+        for (i, m) in self.muscles.iter().enumerate() {
+            let bad = |why: &str| LayoutError::Invalid { file: file.into(), entry: i, muscle: m.muscle.name().to_string(), why: why.into() };
+            let anchors: Vec<(&str, &Option<Anchor>)> = match m.kind {
+                LayoutKind::Linear => vec![("origin", &m.origin), ("insertion", &m.insertion)],
+                LayoutKind::Sphincter => vec![("centre", &m.centre)],
+            };
+            for (name, a) in anchors {
+                let a = a.as_ref().ok_or_else(|| bad(&format!("{name} is required for a {:?} muscle", m.kind)))?;
+                if a.at.is_empty() || a.at.iter().any(|&l| l >= 68) {
+                    return Err(bad(&format!("{name}.at must list landmarks 0-67")));
+                }
+                if a.offset.iter().any(|v| !v.is_finite()) {
+                    return Err(bad(&format!("{name}.offset must be finite")));
+                }
+            }
+            if m.kind == LayoutKind::Sphincter {
+                let ax = m.semi_axes_cm.ok_or_else(|| bad("semi_axes_cm is required for a sphincter"))?;
+                if ax.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
+                    return Err(bad("semi_axes_cm must be positive"));
+                }
+                if m.fibers < 3 {
+                    return Err(bad("a sphincter needs at least 3 fibers"));
+                }
+            }
+            if m.fibers == 0 || m.fibers > 64 {
+                return Err(bad("fibers must be 1-64"));
+            }
+            if !(m.head_radius_cm.is_finite() && m.head_radius_cm > 0.0) {
+                return Err(bad("head_radius_cm must be positive"));
+            }
+            if !(m.max_force.is_finite() && m.max_force >= 0.0) {
+                return Err(bad("max_force must be finite and non-negative"));
+            }
+            if !(m.spread_cm.is_finite() && m.spread_cm >= 0.0) {
+                return Err(bad("spread_cm must be finite and non-negative"));
+            }
+            if m.midline != m.muscle.is_midline() {
+                return Err(bad(if m.muscle.is_midline() { "this muscle is unpaired: mark it \"midline\": true" } else { "this muscle is paired: it cannot be midline" }));
+            }
+        }
+        Ok(())
+    }
+
+    /// Writes the layout as pretty JSON (what the editor saves).
+    pub fn to_json_string(&self) -> String {
+        serde_json::to_string_pretty(self).unwrap_or_default()
+    }
+}

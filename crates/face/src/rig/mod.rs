@@ -1,0 +1,77 @@
+//! The rig: a head (mesh and 68 landmarks) turned into a tension net with muscles, and a [`Face`]
+//! that FACS drives: AU notation or a timeline, through the facs tables, to muscle status, to skin.
+
+pub mod build;
+pub mod drive;
+pub mod estimate;
+pub mod layout;
+
+pub use build::{RigConfig, RigMap, build_net};
+pub use drive::{Face, FaceFrame};
+pub use layout::{LayoutError, MuscleLayout};
+
+use crate::{EyeLids, GeneratedHead, JawHinge, Landmarks68, Mesh};
+use glam::Vec3;
+
+/// What the rig builds from: a mesh with its landmarks, and whatever hints the head brings.
+/// Missing hints are estimated from the landmarks (see [`estimate`]).
+#[derive(Debug, Clone, Copy)]
+pub struct RigInput<'a> {
+    /// The skin mesh; skin point `i` of the net is vertex `i`.
+    pub mesh: &'a Mesh,
+    /// Its 68 landmarks.
+    pub landmarks: &'a Landmarks68,
+    /// Soft-tissue depth per vertex, cm.
+    pub tissue_depth_cm: Option<&'a [f32]>,
+    /// How much each vertex follows the jaw, 0-1.
+    pub jaw_weights: Option<&'a [f32]>,
+    /// The jaw hinge.
+    pub jaw_hinge: Option<JawHinge>,
+    /// Lid margins, [right, left].
+    pub lids: Option<&'a [EyeLids; 2]>,
+    /// Eyeball centres, [right, left].
+    pub eye_centres: Option<[Vec3; 2]>,
+}
+
+impl<'a> RigInput<'a> {
+    /// A head with no hints: everything is estimated from the landmarks.
+    pub fn new(mesh: &'a Mesh, landmarks: &'a Landmarks68) -> Self {
+        Self { mesh, landmarks, tissue_depth_cm: None, jaw_weights: None, jaw_hinge: None, lids: None, eye_centres: None }
+    }
+
+    /// The generated head, with all the hints it knows by construction.
+    pub fn generated(head: &'a GeneratedHead) -> Self {
+        Self {
+            mesh: &head.mesh,
+            landmarks: &head.landmarks,
+            tissue_depth_cm: Some(&head.tissue_depth_cm),
+            jaw_weights: Some(&head.jaw_weights),
+            jaw_hinge: Some(head.jaw_hinge),
+            lids: Some(&head.lids),
+            eye_centres: Some([head.eyes[0].centre, head.eyes[1].centre]),
+        }
+    }
+}
+
+/// A head that cannot be rigged or driven.
+#[derive(Debug, thiserror::Error)]
+pub enum RigError {
+    /// The muscle layout is unusable.
+    #[error(transparent)]
+    Layout(#[from] LayoutError),
+    /// The landmarks do not fit the mesh.
+    #[error("landmarks: {0}")]
+    Landmarks(String),
+    /// A hint (tissue depth, jaw weights, ...) does not fit the mesh, or the mesh lacks what a muscle needs.
+    #[error("rig: {0}")]
+    Hint(String),
+    /// The net could not be built.
+    #[error("tension net: {0}")]
+    Net(#[from] tension_core::NetError),
+    /// The solver failed.
+    #[error("solver: {0}")]
+    Solve(#[from] tension_core::SolveError),
+    /// Bad FACS input.
+    #[error("FACS: {0}")]
+    Facs(String),
+}

@@ -1,0 +1,323 @@
+//! Each AU moves its region the FACS way, on the generated default head and on the ICT head:
+//! measured at landmarks and regions against the neutral face. Also laterality, masking,
+//! interaction and the bone floor.
+
+use face::rig::{Face, MuscleLayout, RigConfig, RigInput};
+use face::{Landmarks68, generate_head};
+use glam::Vec3;
+use std::sync::OnceLock;
+use tension_core::SolverConfig;
+
+fn solver() -> SolverConfig {
+    Face::default_solver_config()
+}
+
+fn default_face() -> Face {
+    static FACE: OnceLock<Face> = OnceLock::new();
+    FACE.get_or_init(|| {
+        let head = generate_head(&face::HeadParams::default(), 5000).expect("default head");
+        let layout = MuscleLayout::default_layout().expect("shipped layout");
+        Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), solver()).expect("rig")
+    })
+    .clone()
+}
+
+/// The ICT head from `TENSION_FACES_DIR`, or `None` (with a note) when the variable is unset.
+fn ict_face() -> Option<Face> {
+    static FACE: OnceLock<Option<Face>> = OnceLock::new();
+    FACE.get_or_init(|| {
+        let Some(dir) = std::env::var_os("TENSION_FACES_DIR") else {
+            eprintln!("skipped: TENSION_FACES_DIR is not set (the ICT head lives in the shared faces folder)");
+            return None;
+        };
+        let dir = std::path::PathBuf::from(dir).join("ict-facekit");
+        let mesh = face::load_obj(&dir.join("ict_skin_face_headneck.obj")).expect("ICT head must load when TENSION_FACES_DIR is set");
+        let lm = face::load_landmarks_json(&dir.join("landmarks.json"), mesh.positions.len()).expect("ICT landmarks");
+        let layout = MuscleLayout::default_layout().expect("shipped layout");
+        Some(Face::new(RigInput::new(&mesh, &lm), &layout, &RigConfig::default(), solver()).expect("rig ICT"))
+    })
+    .clone()
+}
+
+/// Landmark displacements and the whole skin after posing `aus` from neutral.
+struct Posed {
+    lm0: [Vec3; 68],
+    lm: [Vec3; 68],
+    skin0: Vec<Vec3>,
+    skin: Vec<Vec3>,
+    face: Face,
+}
+
+impl Posed {
+    fn d(&self, i: usize) -> Vec3 {
+        self.lm[i] - self.lm0[i]
+    }
+    fn scale(&self) -> f32 {
+        (self.lm0[36] - self.lm0[45]).length() / 9.6
+    }
+    /// Mean displacement of the front-facing skin within `r` cm of `centre` as seen from the front.
+    fn region(&self, centre: Vec3, r: f32) -> Vec3 {
+        let (mut sum, mut n) = (Vec3::ZERO, 0);
+        let mut n0 = vec![Vec3::ZERO; self.skin0.len()];
+        self.face.write_skin_normals(&self.skin0, &mut n0);
+        for ((a, b), nrm) in self.skin0.iter().zip(&self.skin).zip(&n0) {
+            if (a.truncate() - centre.truncate()).length() < r && nrm.z > 0.2 && a.z > centre.z - 3.0 * r {
+                sum += *b - *a;
+                n += 1;
+            }
+        }
+        assert!(n > 0, "no skin near {centre}");
+        sum / n as f32
+    }
+    fn fissure(lm: &[Vec3; 68], right: bool) -> f32 {
+        let o = if right { 0 } else { 6 };
+        ((lm[37 + o] + lm[38 + o]) * 0.5 - (lm[40 + o] + lm[41 + o]) * 0.5).length()
+    }
+}
+
+fn pose(mut f: Face, aus: &str) -> Posed {
+    let lm0 = f.landmark_positions();
+    let skin0 = f.skin_positions();
+    let reports = f.pose(aus).unwrap_or_else(|e| panic!("{aus}: {e}"));
+    assert!(reports.iter().all(|r| r.report.converged), "{aus}: not converged: {reports:?}");
+    Posed { lm: f.landmark_positions(), skin: f.skin_positions(), lm0, skin0, face: f }
+}
+
+fn check_1_inner_brow_up(f: Face) {
+    let p = pose(f, "1E");
+    for i in [21, 22] {
+        assert!(p.d(i).y > 0.15 * p.scale(), "inner brow L{i} must rise: {}", p.d(i));
+    }
+    assert!(p.d(21).y > p.d(17).y + 0.05, "inner more than outer: {} vs {}", p.d(21), p.d(17));
+}
+
+fn check_2_outer_brow_up(f: Face) {
+    let p = pose(f, "2E");
+    for i in [17, 18, 25, 26] {
+        assert!(p.d(i).y > 0.08 * p.scale(), "outer brow L{i} must rise: {}", p.d(i));
+    }
+    assert!(p.d(18).y > p.d(21).y, "outer more than inner");
+}
+
+fn check_4_brows_down_together_glabella_bulge(f: Face) {
+    let p = pose(f, "4E");
+    assert!(p.d(21).y < -0.08 * p.scale() && p.d(22).y < -0.08 * p.scale(), "inner brows lower: {} {}", p.d(21), p.d(22));
+    let gap0 = (p.lm0[21] - p.lm0[22]).length();
+    let gap = (p.lm[21] - p.lm[22]).length();
+    assert!(gap < gap0 - 0.05, "brows drawn together: {gap0} -> {gap}");
+    // Out-of-surface displacement (bulge or furrow) between the brows.
+    let g = (p.lm0[21] + p.lm0[22]) * 0.5;
+    let mut n0 = vec![Vec3::ZERO; p.skin0.len()];
+    p.face.write_skin_normals(&p.skin0, &mut n0);
+    let out_of_surface = p
+        .skin0
+        .iter()
+        .zip(&p.skin)
+        .zip(&n0)
+        .filter(|((a, _), _)| (**a - g).length() < 1.2 * p.scale())
+        .map(|((a, b), n)| (*b - *a).dot(*n).abs())
+        .fold(0.0, f32::max);
+    assert!(out_of_surface > 0.03, "glabella bulge/furrow: {out_of_surface} cm");
+}
+
+fn check_5_upper_lid_up(f: Face) {
+    let p = pose(f, "5E");
+    for i in [37, 38, 43, 44] {
+        assert!(p.d(i).y > 0.05 * p.scale(), "upper lid L{i} rises: {}", p.d(i));
+    }
+}
+
+fn check_6_cheek_up_eye_narrower(f: Face) {
+    let p = pose(f, "6E");
+    let s = p.scale();
+    let cheek = p.region(p.lm0[41] - Vec3::Y * 1.6 * s, 0.8 * s);
+    assert!(cheek.y > 0.04, "cheek rises: {cheek}");
+    let (f0, f1) = (Posed::fissure(&p.lm0, true), Posed::fissure(&p.lm, true));
+    assert!(f1 < f0 - 0.02, "eye narrower: {f0} -> {f1}");
+}
+
+fn check_7_lids_tighten(f: Face) {
+    let p = pose(f, "7E");
+    assert!(p.d(41).y > 0.05 * p.scale(), "lower lid rises: {}", p.d(41));
+    assert!(Posed::fissure(&p.lm, false) < Posed::fissure(&p.lm0, false) - 0.05);
+}
+
+fn check_9_nose_wrinkles_upper_lip_up(f: Face) {
+    let p = pose(f, "9E");
+    let s = p.scale();
+    // The ala is drawn up towards the nasion: the side of the nose bunches (wrinkles).
+    assert!(p.d(31).y > 0.03 && p.d(31).y > p.d(27).y + 0.03, "the ala rises towards the nasion: {} vs {}", p.d(31), p.d(27));
+    assert!(p.d(51).y > 0.05 * s, "upper lip up: {}", p.d(51));
+}
+
+fn check_10_upper_lip_up(f: Face) {
+    let p = pose(f, "10E");
+    for i in [50, 51, 52] {
+        assert!(p.d(i).y > 0.08 * p.scale(), "upper lip L{i} up: {}", p.d(i));
+    }
+    assert!(p.d(57).y.abs() < 0.5 * p.d(51).y, "lower lip stays");
+}
+
+fn check_12_corners_up_and_out(f: Face) {
+    let p = pose(f, "12E");
+    let s = p.scale();
+    assert!(p.d(48).y > 0.15 * s && p.d(48).x < -0.05 * s, "right corner up and out: {}", p.d(48));
+    assert!(p.d(54).y > 0.15 * s && p.d(54).x > 0.05 * s, "left corner up and out: {}", p.d(54));
+}
+
+fn check_15_corners_down(f: Face) {
+    let p = pose(f, "15E");
+    assert!(p.d(48).y < -0.08 * p.scale() && p.d(54).y < -0.08 * p.scale(), "corners down: {} {}", p.d(48), p.d(54));
+}
+
+fn check_16_lower_lip_down(f: Face) {
+    let p = pose(f, "16E");
+    assert!(p.d(57).y < -0.15 * p.scale(), "lower lip down: {}", p.d(57));
+    assert!(p.d(51).y.abs() < 0.3 * p.d(57).y.abs(), "upper lip stays: {}", p.d(51));
+}
+
+fn check_17_chin_up(f: Face) {
+    let p = pose(f, "17E");
+    let chin = p.region(p.lm0[8] + Vec3::Y * 1.0 * p.scale(), 0.8 * p.scale());
+    assert!(chin.y > 0.08, "chin boss pushed up: {chin}");
+}
+
+fn mouth_width(lm: &[Vec3; 68]) -> f32 {
+    (lm[48] - lm[54]).length()
+}
+
+fn check_18_lips_pucker(f: Face) {
+    let p = pose(f, "18E");
+    assert!(mouth_width(&p.lm) < mouth_width(&p.lm0) - 0.15, "mouth narrows: {} -> {}", mouth_width(&p.lm0), mouth_width(&p.lm));
+}
+
+fn check_20_corners_out(f: Face) {
+    let p = pose(f, "20E");
+    assert!(mouth_width(&p.lm) > mouth_width(&p.lm0) + 0.15, "mouth widens: {} -> {}", mouth_width(&p.lm0), mouth_width(&p.lm));
+}
+
+fn check_23_24_lips_tighten_and_press(f: Face) {
+    let t = pose(f.clone(), "23E");
+    assert!(mouth_width(&t.lm) < mouth_width(&t.lm0) - 0.1, "23 narrows the mouth");
+    let pr = pose(f, "24E");
+    assert!(pr.d(62).y < -0.01 && pr.d(66).y > 0.01, "24 presses the lips together: {} {}", pr.d(62), pr.d(66));
+}
+
+fn gap(lm: &[Vec3; 68]) -> f32 {
+    (lm[62] - lm[66]).length()
+}
+
+fn check_25_26_27_mouth_opens(f: Face) {
+    let p25 = pose(f.clone(), "25E");
+    assert!(gap(&p25.lm) > gap(&p25.lm0) + 0.15, "25 parts the lips: {} -> {}", gap(&p25.lm0), gap(&p25.lm));
+    let p26 = pose(f.clone(), "26E");
+    let chin = (p26.lm[57] + p26.lm[8] - p26.lm0[57] - p26.lm0[8]) * 0.5;
+    assert!(chin.y < -0.4 * p26.scale(), "26 drops the jaw: {chin}");
+    let p27 = pose(f, "27E");
+    assert!(gap(&p27.lm) > gap(&p26.lm) + 0.3, "27 opens wider than 26: {} vs {}", gap(&p27.lm), gap(&p26.lm));
+}
+
+fn check_43_45_eyes_close(f: Face) {
+    for aus in ["43E", "45E"] {
+        let p = pose(f.clone(), aus);
+        for right in [true, false] {
+            let (f0, f1) = (Posed::fissure(&p.lm0, right), Posed::fissure(&p.lm, right));
+            assert!(f1 < 0.25 * f0, "{aus}: the eye closes: {f0} -> {f1}");
+        }
+    }
+}
+
+fn check_unilateral_moves_only_its_side(f: Face) {
+    let p = pose(f, "R12E");
+    let right = p.d(48).length();
+    let left = p.d(54).length();
+    assert!(right > 0.2 * p.scale(), "the right corner moves: {right}");
+    assert!(left < 0.2 * right, "the left corner barely moves: {left} vs {right}");
+    // Far from the midline on the left, nothing moves.
+    let far_left = p.region(p.lm0[54] + Vec3::X * 1.5 * p.scale(), 0.6 * p.scale()).length();
+    assert!(far_left < 0.1 * right, "left cheek still: {far_left}");
+}
+
+fn check_masking_6_after_12_raises_corners_less(f: Face) {
+    let alone = pose(f.clone(), "6E");
+    let raise_alone = alone.d(48).y;
+    let mut smiled = f;
+    smiled.pose("12E").expect("12");
+    let before = smiled.landmark_positions()[48];
+    smiled.pose("6E+12E").expect("6 after 12");
+    let raise_after = smiled.landmark_positions()[48].y - before.y;
+    assert!(raise_alone > 0.0, "6 alone lifts the corner a little: {raise_alone}");
+    assert!(raise_after < raise_alone, "on the stretched smile, 6 lifts it less: {raise_after} vs {raise_alone}");
+}
+
+fn check_interaction_2_plus_4_is_not_the_sum(f: Face) {
+    let both = pose(f.clone(), "2E+4E");
+    let two = pose(f.clone(), "2E");
+    let four = pose(f, "4E");
+    let worst = (17..27).map(|i| (both.d(i) - (two.d(i) + four.d(i))).length()).fold(0.0, f32::max);
+    assert!(worst > 0.01, "2+4 must differ from 2 plus 4: {worst}");
+}
+
+fn check_nothing_passes_through_bone(f: Face) {
+    for aus in ["26E+12E", "4E+9E+17E", "27E+20E", "45E+6E"] {
+        let p = pose(f.clone(), aus);
+        let s = p.face.solver();
+        let x = s.positions();
+        for (i, fl) in s.floors().iter().enumerate() {
+            if fl.anchor == tension_core::NO_FLOOR {
+                continue;
+            }
+            let depth = (Vec3::from_slice(&x[i]) - Vec3::from_slice(&x[fl.anchor as usize])).dot(Vec3::from_array(fl.normal));
+            assert!(depth > -1.0e-4, "{aus}: point {i} is {depth} cm under its bone");
+        }
+    }
+}
+
+macro_rules! au_tests {
+    ($($name:ident),* $(,)?) => {
+        mod default_head {
+            $( #[test] fn $name() { super::$name(super::default_face()); } )*
+        }
+        mod ict_head {
+            $( #[test] fn $name() { if let Some(f) = super::ict_face() { super::$name(f); } } )*
+        }
+    };
+}
+
+au_tests!(
+    check_1_inner_brow_up,
+    check_2_outer_brow_up,
+    check_4_brows_down_together_glabella_bulge,
+    check_5_upper_lid_up,
+    check_6_cheek_up_eye_narrower,
+    check_7_lids_tighten,
+    check_9_nose_wrinkles_upper_lip_up,
+    check_10_upper_lip_up,
+    check_12_corners_up_and_out,
+    check_15_corners_down,
+    check_16_lower_lip_down,
+    check_17_chin_up,
+    check_18_lips_pucker,
+    check_20_corners_out,
+    check_23_24_lips_tighten_and_press,
+    check_25_26_27_mouth_opens,
+    check_43_45_eyes_close,
+    check_unilateral_moves_only_its_side,
+    check_masking_6_after_12_raises_corners_less,
+    check_interaction_2_plus_4_is_not_the_sum,
+    check_nothing_passes_through_bone,
+);
+
+#[test]
+fn the_shipped_layout_has_every_muscle_the_au_table_names() {
+    let layout = MuscleLayout::default_layout().expect("shipped layout");
+    let table = facs::MuscleTable::default();
+    let jaw: Vec<facs::Muscle> = layout.jaw.drivers.clone();
+    for (au, row) in table.rows() {
+        for w in row {
+            let laid = layout.muscles.iter().any(|m| m.muscle == w.muscle) || jaw.contains(&w.muscle);
+            assert!(laid, "AU {} names {} but the layout has no such muscle", au.number(), w.muscle.name());
+        }
+    }
+    let _ = Landmarks68::NOSE_TIP;
+}
