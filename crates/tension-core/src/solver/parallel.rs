@@ -523,72 +523,105 @@ mod avx512 {
         let base = net.slice_base[g] as usize;
         let width = (net.slice_base[g + 1] as usize - base) / SLICE;
         let limit_ratio = _mm512_set1_ps(1.0 - LIMIT_GUARD);
-        for c in 0..width {
-            let s = base + c * SLICE;
-            // SAFETY: slots s..s + 16 lie in this slice (c < width), inside the slot arrays.
-            let (nb, rest, law) = unsafe {
-                (
-                    _mm512_loadu_si512(net.neighbours.as_ptr().add(s).cast()),
-                    _mm512_loadu_ps(net.rest_len.as_ptr().add(s)),
-                    _mm512_loadu_si512(net.law.as_ptr().add(s).cast()),
-                )
-            };
-            // Padding slots (c >= degree) take no part, as the reference walks the row only.
-            let real = _mm512_cmpgt_epi32_mask(degree, _mm512_set1_epi32(c as i32));
-            let off = _mm512_slli_epi32::<2>(nb);
-            // SAFETY: every neighbour is a point of the net, so 4 neighbour + 2 < 4 n floats of `x`.
-            let (jx, jy, jz) = unsafe {
-                (
-                    _mm512_i32gather_ps::<4>(off, x0),
-                    _mm512_i32gather_ps::<4>(off, x0.add(1)),
-                    _mm512_i32gather_ps::<4>(off, x0.add(2)),
-                )
-            };
-            let (k, e_max, kc, limit) = if LAW_REGS {
-                // Law indices are below the law count (<= 16); the permute reads their low 4 bits only.
-                (
-                    _mm512_permutexvar_ps(law, laws.k),
-                    _mm512_permutexvar_ps(law, laws.e_max),
-                    _mm512_permutexvar_ps(law, laws.kc),
-                    _mm512_permutexvar_ps(law, laws.limit),
-                )
-            } else {
-                let lo = _mm512_slli_epi32::<2>(law);
-                let lp = net.laws.as_ptr().cast::<f32>();
-                // SAFETY: every slot's law indexes `net.laws`, records of four floats.
-                let (k, limit, compression) = unsafe {
+        // One column of arcs (`cpu::gather`'s loop body for 16 rows), up to the contributions it adds.
+        macro_rules! column {
+            ($c:expr) => {{
+                let c: usize = $c;
+                let s = base + c * SLICE;
+                // SAFETY: slots s..s + 16 lie in this slice (c < width), inside the slot arrays.
+                let (nb, rest, law) = unsafe {
                     (
-                        _mm512_i32gather_ps::<4>(lo, lp),
-                        _mm512_i32gather_ps::<4>(lo, lp.add(1)),
-                        _mm512_i32gather_ps::<4>(lo, lp.add(2)),
+                        _mm512_loadu_si512(net.neighbours.as_ptr().add(s).cast()),
+                        _mm512_loadu_ps(net.rest_len.as_ptr().add(s)),
+                        _mm512_loadu_si512(net.law.as_ptr().add(s).cast()),
                     )
                 };
-                (k, _mm512_sub_ps(limit, one), _mm512_mul_ps(k, compression), limit)
-            };
-            let dx = _mm512_sub_ps(jx, xx);
-            let dy = _mm512_sub_ps(jy, xy);
-            let dz = _mm512_sub_ps(jz, xz);
-            let len = _mm512_sqrt_ps(dot!(dx, dy, dz, dx, dy, dz));
-            // `SpringLaw::eval`, both branches, blended.
-            let ext = _mm512_sub_ps(len, rest);
-            let tension_side = _mm512_cmp_ps_mask::<_CMP_GE_OQ>(ext, zero);
-            let ratio = _mm512_min_ps(_mm512_div_ps(ext, _mm512_mul_ps(rest, e_max)), limit_ratio);
-            let soft = _mm512_div_ps(one, _mm512_sub_ps(one, ratio));
-            let tension = _mm512_mask_blend_ps(
-                tension_side,
-                _mm512_mul_ps(kc, ext),
-                _mm512_mul_ps(_mm512_mul_ps(k, ext), soft),
-            );
-            let stiffness = _mm512_mask_blend_ps(tension_side, kc, _mm512_mul_ps(_mm512_mul_ps(k, soft), soft));
-            let pulls = real & _mm512_cmp_ps_mask::<_CMP_GT_OQ>(len, zero);
-            let w = _mm512_div_ps(tension, len);
-            fx = _mm512_mask_add_ps(fx, pulls, fx, _mm512_mul_ps(dx, w));
-            fy = _mm512_mask_add_ps(fy, pulls, fy, _mm512_mul_ps(dy, w));
-            fz = _mm512_mask_add_ps(fz, pulls, fz, _mm512_mul_ps(dz, w));
-            k_sum = _mm512_mask_add_ps(k_sum, real, k_sum, stiffness);
-            let slack = _mm512_sub_ps(_mm512_mul_ps(rest, limit), len);
-            let slackens = real & _mm512_cmp_ps_mask::<_CMP_GT_OQ>(slack, zero);
-            min_slack = _mm512_mask_min_ps(min_slack, slackens, min_slack, slack);
+                // Padding slots (c >= degree) take no part, as the reference walks the row only.
+                let real = _mm512_cmpgt_epi32_mask(degree, _mm512_set1_epi32(c as i32));
+                let off = _mm512_slli_epi32::<2>(nb);
+                // SAFETY: every neighbour is a point of the net, so 4 neighbour + 2 < 4 n floats of `x`.
+                let (jx, jy, jz) = unsafe {
+                    (
+                        _mm512_i32gather_ps::<4>(off, x0),
+                        _mm512_i32gather_ps::<4>(off, x0.add(1)),
+                        _mm512_i32gather_ps::<4>(off, x0.add(2)),
+                    )
+                };
+                let (k, e_max, kc, limit) = if LAW_REGS {
+                    // Law indices are below the law count (<= 16); the permute reads their low 4 bits only.
+                    (
+                        _mm512_permutexvar_ps(law, laws.k),
+                        _mm512_permutexvar_ps(law, laws.e_max),
+                        _mm512_permutexvar_ps(law, laws.kc),
+                        _mm512_permutexvar_ps(law, laws.limit),
+                    )
+                } else {
+                    let lo = _mm512_slli_epi32::<2>(law);
+                    let lp = net.laws.as_ptr().cast::<f32>();
+                    // SAFETY: every slot's law indexes `net.laws`, records of four floats.
+                    let (k, limit, compression) = unsafe {
+                        (
+                            _mm512_i32gather_ps::<4>(lo, lp),
+                            _mm512_i32gather_ps::<4>(lo, lp.add(1)),
+                            _mm512_i32gather_ps::<4>(lo, lp.add(2)),
+                        )
+                    };
+                    (k, _mm512_sub_ps(limit, one), _mm512_mul_ps(k, compression), limit)
+                };
+                let dx = _mm512_sub_ps(jx, xx);
+                let dy = _mm512_sub_ps(jy, xy);
+                let dz = _mm512_sub_ps(jz, xz);
+                let len = _mm512_sqrt_ps(dot!(dx, dy, dz, dx, dy, dz));
+                // `SpringLaw::eval`, both branches, blended.
+                let ext = _mm512_sub_ps(len, rest);
+                let tension_side = _mm512_cmp_ps_mask::<_CMP_GE_OQ>(ext, zero);
+                let ratio = _mm512_min_ps(_mm512_div_ps(ext, _mm512_mul_ps(rest, e_max)), limit_ratio);
+                let soft = _mm512_div_ps(one, _mm512_sub_ps(one, ratio));
+                let tension = _mm512_mask_blend_ps(
+                    tension_side,
+                    _mm512_mul_ps(kc, ext),
+                    _mm512_mul_ps(_mm512_mul_ps(k, ext), soft),
+                );
+                let stiffness = _mm512_mask_blend_ps(tension_side, kc, _mm512_mul_ps(_mm512_mul_ps(k, soft), soft));
+                let pulls = real & _mm512_cmp_ps_mask::<_CMP_GT_OQ>(len, zero);
+                let w = _mm512_div_ps(tension, len);
+                let slack = _mm512_sub_ps(_mm512_mul_ps(rest, limit), len);
+                let slackens = real & _mm512_cmp_ps_mask::<_CMP_GT_OQ>(slack, zero);
+                (
+                    pulls,
+                    _mm512_mul_ps(dx, w),
+                    _mm512_mul_ps(dy, w),
+                    _mm512_mul_ps(dz, w),
+                    real,
+                    stiffness,
+                    slackens,
+                    slack,
+                )
+            }};
+        }
+        // Adds one column's contributions, in column order as the reference does.
+        macro_rules! accumulate {
+            ($col:expr) => {{
+                let (pulls, wx, wy, wz, real, stiffness, slackens, slack) = $col;
+                fx = _mm512_mask_add_ps(fx, pulls, fx, wx);
+                fy = _mm512_mask_add_ps(fy, pulls, fy, wy);
+                fz = _mm512_mask_add_ps(fz, pulls, fz, wz);
+                k_sum = _mm512_mask_add_ps(k_sum, real, k_sum, stiffness);
+                min_slack = _mm512_mask_min_ps(min_slack, slackens, min_slack, slack);
+            }};
+        }
+        // Two columns per step: their long latency chains (gathers, square root, three divisions) are
+        // independent and interleave; only the sums wait for each other.
+        let mut c = 0;
+        while c + 2 <= width {
+            let first = column!(c);
+            let second = column!(c + 1);
+            accumulate!(first);
+            accumulate!(second);
+            c += 2;
+        }
+        if c < width {
+            accumulate!(column!(c));
         }
 
         // `cpu::advance`, lane by lane.
