@@ -126,6 +126,29 @@ impl Face {
         std::array::from_fn(|i| self.solver.position(self.landmarks.0[i]))
     }
 
+    /// The skin's arcs (both ends skin vertices), for the arc-lines view.
+    pub fn skin_arcs(&self) -> Vec<[u32; 2]> {
+        let n = self.vertex_count as u32;
+        self.solver.net().arcs().filter(|&(a, b)| a < n && b < n).map(|(a, b)| [a, b]).collect()
+    }
+
+    /// Line segments of every muscle fiber now: muscle point to its anchor, and muscle point to each
+    /// head, with the net muscle index of each segment.
+    pub fn muscle_segments(&self) -> Vec<([Vec3; 2], u32)> {
+        let net = self.solver.net();
+        let mut out = Vec::new();
+        for (m, muscle) in net.muscles().iter().enumerate() {
+            for f in &muscle.fibers {
+                let mp = self.solver.position(f.muscle_point);
+                out.push(([mp, self.solver.position(f.anchor)], m as u32));
+                for &h in &f.heads {
+                    out.push(([mp, self.solver.position(h)], m as u32));
+                }
+            }
+        }
+        out
+    }
+
     /// The head's rigid rotation for the head AUs (51-58): yaw, pitch, roll at 1 = 30 degrees.
     pub fn head_rotation(&self) -> Quat {
         let r = 30f32.to_radians();
