@@ -34,7 +34,7 @@ impl Default for RigConfig {
     fn default() -> Self {
         Self {
             skin: SpringLaw::new(1.0, 1.6, 0.35),
-            bending: SpringLaw::new(0.08, 1.6, 0.5),
+            bending: SpringLaw::new(0.3, 1.6, 1.0),
             lid_skin: SpringLaw::new(0.25, 2.5, 0.1),
             muscle_head: SpringLaw::new(2.0, 1.5, 0.3),
             tissue_modulus: 3.0,
@@ -72,7 +72,10 @@ pub struct RigMap {
 }
 
 fn anchor_point(lm: &[Vec3; 68], a: &Anchor, mirror: bool, scale: f32) -> Vec3 {
-    let ids: Vec<usize> = a.at.iter().map(|&i| if mirror { Landmarks68::mirror(i) } else { i }).collect();
+    let ids: Vec<usize> =
+        a.at.iter()
+            .map(|&i| if mirror { Landmarks68::mirror(i) } else { i })
+            .collect();
     let base = ids.iter().map(|&i| lm[i]).sum::<Vec3>() / ids.len() as f32;
     let mut off = Vec3::from_array(a.offset) * scale;
     if mirror {
@@ -102,23 +105,38 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     let mesh = input.mesh;
     let n = mesh.positions.len();
     let pos = &mesh.positions;
-    let lm = input.landmarks.positions(pos).ok_or(RigError::Landmarks("a landmark vertex is out of range".into()))?;
+    let lm = input
+        .landmarks
+        .positions(pos)
+        .ok_or(RigError::Landmarks("a landmark vertex is out of range".into()))?;
     let scale = estimate::head_scale(&lm);
     let layout_scale = (lm[layout.scale.from] - lm[layout.scale.to]).length() / layout.scale.reference_cm;
     let mut nrm = vec![Vec3::ZERO; n];
     compute_normals(pos, &mesh.triangles, &mut nrm);
     let depth: Vec<f32> = match input.tissue_depth_cm {
         Some(d) if d.len() == n => d.to_vec(),
-        Some(d) => return Err(RigError::Hint(format!("tissue depth has {} entries for {n} vertices", d.len()))),
+        Some(d) => {
+            return Err(RigError::Hint(format!(
+                "tissue depth has {} entries for {n} vertices",
+                d.len()
+            )));
+        }
         None => estimate::estimate_tissue_depth(pos, &lm),
     };
     if let Some((i, d)) = depth.iter().enumerate().find(|(_, d)| !(d.is_finite() && **d > 0.0)) {
-        return Err(RigError::Hint(format!("tissue depth of vertex {i} must be positive, got {d}")));
+        return Err(RigError::Hint(format!(
+            "tissue depth of vertex {i} must be positive, got {d}"
+        )));
     }
     let hinge = input.jaw_hinge.unwrap_or_else(|| estimate::estimate_jaw_hinge(&lm));
     let jaw_w: Vec<f32> = match input.jaw_weights {
         Some(w) if w.len() == n => w.to_vec(),
-        Some(w) => return Err(RigError::Hint(format!("jaw weights have {} entries for {n} vertices", w.len()))),
+        Some(w) => {
+            return Err(RigError::Hint(format!(
+                "jaw weights have {} entries for {n} vertices",
+                w.len()
+            )));
+        }
         None => estimate::estimate_jaw_weights(pos, &lm, &hinge),
     };
     let lids = match input.lids {
@@ -161,7 +179,10 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         }
     }
     let k_t: Vec<f32> = (0..n).map(|i| cfg.tissue_modulus * area[i] / depth[i]).collect();
-    let (kmin, kmax) = k_t.iter().filter(|k| **k > 0.0).fold((f32::INFINITY, 0.0f32), |(lo, hi), &k| (lo.min(k), hi.max(k)));
+    let (kmin, kmax) = k_t
+        .iter()
+        .filter(|k| **k > 0.0)
+        .fold((f32::INFINITY, 0.0f32), |(lo, hi), &k| (lo.min(k), hi.max(k)));
     const BINS: usize = 8;
     let (lkmin, lkmax) = (kmin.max(1.0e-9).ln(), kmax.max(kmin.max(1.0e-9) * 1.0001).ln());
     let mut tissue_laws: Vec<LawId> = Vec::new();
@@ -191,7 +212,11 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         if both_fixed(a, c) || pos[a as usize] == pos[c as usize] {
             continue;
         }
-        let law = if lid_area[a as usize] || lid_area[c as usize] { lid_law } else { skin_law };
+        let law = if lid_area[a as usize] || lid_area[c as usize] {
+            lid_law
+        } else {
+            skin_law
+        };
         b.add_arc(a, c, law)?;
         if let [o1, o2] = opp[..] {
             if o1 != o2 && !both_fixed(o1, o2) && pos[o1 as usize] != pos[o2 as usize] {
@@ -225,24 +250,51 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     }
 
     // The jaw: bone points of vertices that follow it.
-    let mut jaw_points: Vec<u32> = (0..n).filter(|&i| jaw_w[i] > 0.5).map(|i| bone_start + i as u32).collect();
+    let mut jaw_points: Vec<u32> = (0..n)
+        .filter(|&i| jaw_w[i] > 0.5)
+        .map(|i| bone_start + i as u32)
+        .collect();
 
     // Muscles.
     let eligible: Vec<bool> = (0..n).map(|i| !kinematic[i]).collect();
     let mut groups: BTreeMap<(Muscle, Side), (Option<MuscleKind>, Vec<Fiber>, f32)> = BTreeMap::new();
     let mut fibers_out = Vec::new();
     for entry in &layout.muscles {
-        let sides: &[Side] = if entry.midline { &[Side::Right] } else { &[Side::Right, Side::Left] };
+        let sides: &[Side] = if entry.midline {
+            &[Side::Right]
+        } else {
+            &[Side::Right, Side::Left]
+        };
         for &side in sides {
             let mirror = side == Side::Left;
-            let fibers = build_entry(&mut b, entry, mirror, &lm, layout_scale, pos, &nrm, &depth, &jaw_w, &eligible, bone_start, &mut jaw_points)?;
+            let fibers = build_entry(
+                &mut b,
+                entry,
+                mirror,
+                &lm,
+                layout_scale,
+                pos,
+                &nrm,
+                &depth,
+                &jaw_w,
+                &eligible,
+                bone_start,
+                &mut jaw_points,
+            )?;
             let kind = match entry.kind {
                 LayoutKind::Linear => MuscleKind::Linear,
-                LayoutKind::Sphincter => MuscleKind::Sphincter { normal: Vec3::from_array(entry.normal.unwrap_or([0.0, 0.0, 1.0])) },
+                LayoutKind::Sphincter => MuscleKind::Sphincter {
+                    normal: Vec3::from_array(entry.normal.unwrap_or([0.0, 0.0, 1.0])),
+                },
             };
             let g = groups.entry((entry.muscle, side)).or_insert((None, Vec::new(), 0.0));
-            if g.0.is_some_and(|k| std::mem::discriminant(&k) != std::mem::discriminant(&kind)) {
-                return Err(RigError::Hint(format!("{}: entries mix linear and sphincter fibers", entry.muscle.name())));
+            if g.0
+                .is_some_and(|k| std::mem::discriminant(&k) != std::mem::discriminant(&kind))
+            {
+                return Err(RigError::Hint(format!(
+                    "{}: entries mix linear and sphincter fibers",
+                    entry.muscle.name()
+                )));
             }
             g.0 = Some(kind);
             let per_fiber = entry.max_force * cfg.force_scale / entry.fibers as f32;
@@ -257,9 +309,18 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         for f in &fibers {
             fibers_out.push((f.muscle_point, f.anchor, 0));
         }
-        let name = if m.is_midline() { m.name().to_string() } else { format!("{}.{}", m.name(), if side == Side::Left { "left" } else { "right" }) };
+        let name = if m.is_midline() {
+            m.name().to_string()
+        } else {
+            format!("{}.{}", m.name(), if side == Side::Left { "left" } else { "right" })
+        };
         let id = b.add_muscle(
-            tension_core::Muscle { name, kind: kind.unwrap_or(MuscleKind::Linear), max_force: total / count, fibers },
+            tension_core::Muscle {
+                name,
+                kind: kind.unwrap_or(MuscleKind::Linear),
+                max_force: total / count,
+                fibers,
+            },
             head_law,
         )?;
         muscles.insert((m, side), id);
@@ -274,7 +335,15 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     } else {
         jaw_points.sort_unstable();
         jaw_points.dedup();
-        Some(b.add_rigid_body("jaw", Hinge { pivot: hinge.centre(), axis: hinge.axis(), angle_rad: 0.0 }, jaw_points)?)
+        Some(b.add_rigid_body(
+            "jaw",
+            Hinge {
+                pivot: hinge.centre(),
+                axis: hinge.axis(),
+                angle_rad: 0.0,
+            },
+            jaw_points,
+        )?)
     };
 
     let mut lid_bodies = [[None; 2]; 2];
@@ -287,7 +356,13 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
                 let d = pos[v as usize] - c;
                 d.y.atan2(d.z)
             };
-            let inner = |v: &Vec<u32>| if v.len() > 2 { v[1..v.len() - 1].to_vec() } else { Vec::new() };
+            let inner = |v: &Vec<u32>| {
+                if v.len() > 2 {
+                    v[1..v.len() - 1].to_vec()
+                } else {
+                    Vec::new()
+                }
+            };
             let (up, lo) = (inner(&eye.upper), inner(&eye.lower));
             if up.is_empty() || lo.is_empty() {
                 continue;
@@ -295,9 +370,15 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             let mid = |v: &Vec<u32>| v[v.len() / 2];
             lid_close[e] = (angle_of(mid(&up)) - angle_of(mid(&lo))).max(0.0);
             lid_radius[e] = (pos[mid(&up) as usize] - c).length().max(0.3 * scale);
-            let hinge = Hinge { pivot: c, axis: Vec3::X, angle_rad: 0.0 };
-            lid_bodies[e][0] = Some(b.add_rigid_body(if e == 0 { "upper_lid.right" } else { "upper_lid.left" }, hinge, up)?);
-            lid_bodies[e][1] = Some(b.add_rigid_body(if e == 0 { "lower_lid.right" } else { "lower_lid.left" }, hinge, lo)?);
+            let hinge = Hinge {
+                pivot: c,
+                axis: Vec3::X,
+                angle_rad: 0.0,
+            };
+            lid_bodies[e][0] =
+                Some(b.add_rigid_body(if e == 0 { "upper_lid.right" } else { "upper_lid.left" }, hinge, up)?);
+            lid_bodies[e][1] =
+                Some(b.add_rigid_body(if e == 0 { "lower_lid.right" } else { "lower_lid.left" }, hinge, lo)?);
         }
     }
     let net = b.build()?;
@@ -321,7 +402,14 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
 
 /// Pushes `p` down onto the bone if it lies above the bone under its surface vertex; returns the point
 /// and whether that vertex follows the jaw.
-fn onto_bone(p: Vec3, pos: &[Vec3], nrm: &[Vec3], depth: &[f32], jaw_w: &[f32], eligible: &[bool]) -> Option<(Vec3, bool)> {
+fn onto_bone(
+    p: Vec3,
+    pos: &[Vec3],
+    nrm: &[Vec3],
+    depth: &[f32],
+    jaw_w: &[f32],
+    eligible: &[bool],
+) -> Option<(Vec3, bool)> {
     let u = surface_vertex(pos, nrm, eligible, p)? as usize;
     let bone = pos[u] - nrm[u] * depth[u];
     let above = (p - bone).dot(nrm[u]);
@@ -348,19 +436,27 @@ fn build_entry(
     let mut fibers = Vec::new();
     let mut add_fiber = |b: &mut NetBuilder, skin_at: Vec3, anchor: u32| -> Result<(), RigError> {
         let v = surface_vertex(pos, nrm, eligible, skin_at).ok_or_else(no_surface)? as usize;
-        let mut heads: Vec<u32> =
-            (0..pos.len()).filter(|&i| eligible[i] && (pos[i] - pos[v]).length() <= radius).map(|i| i as u32).collect();
+        let mut heads: Vec<u32> = (0..pos.len())
+            .filter(|&i| eligible[i] && (pos[i] - pos[v]).length() <= radius)
+            .map(|i| i as u32)
+            .collect();
         if heads.is_empty() {
             heads.push(v as u32);
         }
         let mp = b.add_point(pos[v] - nrm[v] * (0.4 * depth[v]), PointKind::Muscle)?;
         b.set_floor(mp, bone_start + v as u32, nrm[v])?;
-        fibers.push(Fiber { muscle_point: mp, anchor, heads });
+        fibers.push(Fiber {
+            muscle_point: mp,
+            anchor,
+            heads,
+        });
         Ok(())
     };
     match e.kind {
         LayoutKind::Linear => {
-            let (Some(o), Some(ins)) = (&e.origin, &e.insertion) else { return Err(no_surface()) };
+            let (Some(o), Some(ins)) = (&e.origin, &e.insertion) else {
+                return Err(no_surface());
+            };
             let origin = anchor_point(lm, o, mirror, s);
             let insertion = anchor_point(lm, ins, mirror, s);
             let v = surface_vertex(pos, nrm, eligible, insertion).ok_or_else(no_surface)? as usize;
@@ -370,7 +466,8 @@ fn build_entry(
             for f in 0..nf {
                 let t = if nf > 1 { f as f32 / (nf - 1) as f32 - 0.5 } else { 0.0 };
                 let shift = across * (t * e.spread_cm * s);
-                let (o_pt, on_jaw) = onto_bone(origin + shift, pos, nrm, depth, jaw_w, eligible).ok_or_else(no_surface)?;
+                let (o_pt, on_jaw) =
+                    onto_bone(origin + shift, pos, nrm, depth, jaw_w, eligible).ok_or_else(no_surface)?;
                 let anchor = b.add_point(o_pt, PointKind::Bone)?;
                 if on_jaw {
                     jaw_points.push(anchor);

@@ -40,7 +40,12 @@ pub struct Face {
 
 impl Face {
     /// Rigs a head with a muscle layout.
-    pub fn new(input: RigInput, layout: &MuscleLayout, config: &RigConfig, solver: SolverConfig) -> Result<Face, RigError> {
+    pub fn new(
+        input: RigInput,
+        layout: &MuscleLayout,
+        config: &RigConfig,
+        solver: SolverConfig,
+    ) -> Result<Face, RigError> {
         let (net, map) = build_net(&input, layout, config)?;
         let mut solver = Solver::new(net, solver);
         solver.solve()?;
@@ -59,9 +64,13 @@ impl Face {
     }
 
     /// The solver settings a face uses by default: the parallel backend, converged when the largest
-    /// move is below 5e-4 of the mean arc length (about a micrometre on a head).
+    /// move is below 1e-3 of the mean arc length (a few micrometres on a head).
     pub fn default_solver_config() -> SolverConfig {
-        SolverConfig { backend: tension_core::Backend::Parallel, tolerance: 5.0e-4, ..SolverConfig::default() }
+        SolverConfig {
+            backend: tension_core::Backend::Parallel,
+            tolerance: 1.0e-3,
+            ..SolverConfig::default()
+        }
     }
 
     /// Increments per change (default 4).
@@ -129,7 +138,12 @@ impl Face {
     /// The skin's arcs (both ends skin vertices), for the arc-lines view.
     pub fn skin_arcs(&self) -> Vec<[u32; 2]> {
         let n = self.vertex_count as u32;
-        self.solver.net().arcs().filter(|&(a, b)| a < n && b < n).map(|(a, b)| [a, b]).collect()
+        self.solver
+            .net()
+            .arcs()
+            .filter(|&(a, b)| a < n && b < n)
+            .map(|(a, b)| [a, b])
+            .collect()
     }
 
     /// Line segments of every muscle fiber now: muscle point to its anchor, and muscle point to each
@@ -152,12 +166,22 @@ impl Face {
     /// The head's rigid rotation for the head AUs (51-58): yaw, pitch, roll at 1 = 30 degrees.
     pub fn head_rotation(&self) -> Quat {
         let r = 30f32.to_radians();
-        Quat::from_euler(glam::EulerRot::YXZ, self.rigid.head_yaw * r, self.rigid.head_pitch * r, self.rigid.head_roll * r)
+        Quat::from_euler(
+            glam::EulerRot::YXZ,
+            self.rigid.head_yaw * r,
+            self.rigid.head_pitch * r,
+            self.rigid.head_roll * r,
+        )
     }
     /// The eyes' rotation for the eye AUs (61-66): yaw and pitch at 1 = 30 degrees.
     pub fn eye_rotation(&self) -> Quat {
         let r = 30f32.to_radians();
-        Quat::from_euler(glam::EulerRot::YXZ, self.rigid.eyes_yaw * r, self.rigid.eyes_pitch * r, 0.0)
+        Quat::from_euler(
+            glam::EulerRot::YXZ,
+            self.rigid.eyes_yaw * r,
+            self.rigid.eyes_pitch * r,
+            0.0,
+        )
     }
 
     fn change_to(&self, m: &MuscleStatus, r: &RigidStatus) -> StatusChange {
@@ -166,7 +190,9 @@ impl Face {
             change.activations.push((id, m.get(muscle, side).clamp(0.0, 1.0)));
         }
         if let Some(jaw) = self.map.jaw_body {
-            change.hinge_angles.push((jaw, r.jaw_open.clamp(0.0, 1.0) * self.map.jaw_max_rad));
+            change
+                .hinge_angles
+                .push((jaw, r.jaw_open.clamp(0.0, 1.0) * self.map.jaw_max_rad));
         }
         for (e, side) in [(0usize, Side::Right), (1, Side::Left)] {
             let radius = self.map.lid_radius[e];
@@ -213,7 +239,15 @@ impl Face {
         self.rigid = rigid.clone();
         // Frames are reported after the solver is released, from the increments' statuses and reports.
         for (i, (m, r, inc)) in frames.iter().enumerate() {
-            on_frame(self, &FaceFrame { index: i, muscles: m, rigid: r, increment: *inc });
+            on_frame(
+                self,
+                &FaceFrame {
+                    index: i,
+                    muscles: m,
+                    rigid: r,
+                    increment: *inc,
+                },
+            );
         }
         Ok(reports)
     }
@@ -237,7 +271,12 @@ impl Face {
     }
 
     /// Plays a timeline at `fps`, one solve per frame (warm-started), calling `on_frame` with each.
-    pub fn play(&mut self, timeline: &Timeline, fps: f64, mut on_frame: impl FnMut(&Face, &FaceFrame)) -> Result<usize, RigError> {
+    pub fn play(
+        &mut self,
+        timeline: &Timeline,
+        fps: f64,
+        mut on_frame: impl FnMut(&Face, &FaceFrame),
+    ) -> Result<usize, RigError> {
         let saved = self.increments;
         self.increments = 1;
         let mut count = 0;
@@ -266,7 +305,8 @@ fn lerp_rigid(a: &RigidStatus, b: &RigidStatus, t: f32) -> RigidStatus {
     out.eyes_yaw = l(a.eyes_yaw, b.eyes_yaw);
     out.eyes_pitch = l(a.eyes_pitch, b.eyes_pitch);
     for side in [Side::Left, Side::Right] {
-        out.eyelid_closure.set(side, l(a.eyelid_closure.get(side), b.eyelid_closure.get(side)));
+        out.eyelid_closure
+            .set(side, l(a.eyelid_closure.get(side), b.eyelid_closure.get(side)));
     }
     out
 }

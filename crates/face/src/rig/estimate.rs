@@ -21,33 +21,33 @@ pub fn tissue_sites(lm: &[Vec3; 68]) -> Vec<(Vec3, f32)> {
     let s = head_scale(lm);
     let up = Vec3::Y * s;
     let mut sites = vec![
-        (mean(lm, &[21, 22]), 0.45),                 // glabella
-        (mean(lm, &[21, 22]) + up * 1.5, 0.45),      // supraglabella
-        (lm[27], 0.65),                              // nasion
-        (mean(lm, &[28, 29]), 0.28),                 // rhinion
-        (lm[30], 0.35),                              // nose tip (cartilage, thin)
-        (lm[33], 1.2),                               // subnasale region (capped: columella is not bone-backed)
-        ((lm[33] + lm[51]) * 0.5, 1.05),             // mid-philtrum
-        (lm[51], 1.15),                              // upper lip
-        (lm[57], 1.25),                              // lower lip
-        ((lm[57] + lm[8]) * 0.5, 1.05),              // chin-lip fold
-        (lm[8] + up * 1.0, 1.2),                     // pogonion
-        (lm[8], 0.75),                               // menton
+        (mean(lm, &[21, 22]), 0.45),            // glabella
+        (mean(lm, &[21, 22]) + up * 1.5, 0.45), // supraglabella
+        (lm[27], 0.65),                         // nasion
+        (mean(lm, &[28, 29]), 0.28),            // rhinion
+        (lm[30], 0.35),                         // nose tip (cartilage, thin)
+        (lm[33], 1.2),                          // subnasale region (capped: columella is not bone-backed)
+        ((lm[33] + lm[51]) * 0.5, 1.05),        // mid-philtrum
+        (lm[51], 1.15),                         // upper lip
+        (lm[57], 1.25),                         // lower lip
+        ((lm[57] + lm[8]) * 0.5, 1.05),         // chin-lip fold
+        (lm[8] + up * 1.0, 1.2),                // pogonion
+        (lm[8], 0.75),                          // menton
     ];
     for side in [0usize, 1] {
         let m = |i: usize| if side == 0 { i } else { Landmarks68::mirror(i) };
         let out = if side == 0 { -Vec3::X } else { Vec3::X } * s;
         sites.extend([
-            (lm[m(19)] + up * 3.0, 0.42),                      // frontal eminence
-            (lm[m(19)] + up * 0.5, 0.75),                      // supraorbital
-            (mean(lm, &[m(40), m(41)]) - up * 0.9, 0.62),      // infraorbital rim
-            (lm[m(36)] + out * 1.0, 1.05),                     // lateral orbit
-            (lm[m(41)] - up * 2.5, 1.25),                      // inferior malar
-            (lm[m(1)], 0.72),                                  // zygomatic arch
-            ((lm[m(2)] + lm[m(3)]) * 0.5, 1.75),               // mid-masseter
-            (lm[m(4)], 1.15),                                  // gonion
-            (mean(lm, &[m(37), m(38)]), 0.3),                  // upper lid over the eyeball
-            (mean(lm, &[m(40), m(41)]), 0.3),                  // lower lid
+            (lm[m(19)] + up * 3.0, 0.42),                 // frontal eminence
+            (lm[m(19)] + up * 0.5, 0.75),                 // supraorbital
+            (mean(lm, &[m(40), m(41)]) - up * 0.9, 0.62), // infraorbital rim
+            (lm[m(36)] + out * 1.0, 1.05),                // lateral orbit
+            (lm[m(41)] - up * 2.5, 1.25),                 // inferior malar
+            (lm[m(1)], 0.72),                             // zygomatic arch
+            ((lm[m(2)] + lm[m(3)]) * 0.5, 1.75),          // mid-masseter
+            (lm[m(4)], 1.15),                             // gonion
+            (mean(lm, &[m(37), m(38)]), 0.3),             // upper lid over the eyeball
+            (mean(lm, &[m(40), m(41)]), 0.3),             // lower lid
         ]);
     }
     sites
@@ -98,10 +98,15 @@ pub fn estimate_jaw_weights(positions: &[Vec3], lm: &[Vec3; 68], hinge: &JawHing
     let s = head_scale(lm);
     let mouth_y = (lm[62].y + lm[66].y) * 0.5;
     let front_z = hinge.centre().z - 0.5 * s;
+    let half_mouth = 0.5 * (lm[54].x - lm[48].x).abs();
     positions
         .iter()
         .map(|p| {
-            let below_mouth = smoothstep(0.0, 0.6 * s, mouth_y - p.y);
+            // Between the corners the lips part along the mouth line, so the jaw's edge is sharp there;
+            // beyond the corners the cheek blends over a wider band.
+            let beyond = smoothstep(0.8 * half_mouth, 1.4 * half_mouth, p.x.abs());
+            let band = 0.06 * s + (0.6 - 0.06) * s * beyond;
+            let below_mouth = smoothstep(0.0, band, mouth_y - p.y);
             let above_jawline = smoothstep(-0.8 * s, 0.4 * s, p.y - jaw_line_y(lm, p.x));
             let in_front = smoothstep(front_z - 0.5 * s, front_z + 1.0 * s, p.z);
             below_mouth * above_jawline * in_front
@@ -112,7 +117,10 @@ pub fn estimate_jaw_weights(positions: &[Vec3], lm: &[Vec3; 68], hinge: &JawHing
 /// The jaw hinge after anatomy.md section 4: at L0/L16 height, 1 cm behind and 1.75 cm medial of them.
 pub fn estimate_jaw_hinge(lm: &[Vec3; 68]) -> JawHinge {
     let s = head_scale(lm);
-    JawHinge { right: lm[0] + Vec3::new(1.75, 0.0, -1.0) * s, left: lm[16] + Vec3::new(-1.75, 0.0, -1.0) * s }
+    JawHinge {
+        right: lm[0] + Vec3::new(1.75, 0.0, -1.0) * s,
+        left: lm[16] + Vec3::new(-1.75, 0.0, -1.0) * s,
+    }
 }
 
 /// Eyeball centres, [right, left]: 1.2 cm (scaled) behind the middle of each eye's landmarks.
@@ -128,7 +136,10 @@ pub fn find_lids(mesh: &Mesh, lm: &[Vec3; 68]) -> Option<[EyeLids; 2]> {
     let loops = mesh.boundary_loops();
     let s = head_scale(lm);
     let mut out = Vec::new();
-    for (outer, inner, ids) in [(36usize, 39usize, [36, 37, 38, 39, 40, 41]), (45, 42, [42, 43, 44, 45, 46, 47])] {
+    for (outer, inner, ids) in [
+        (36usize, 39usize, [36, 37, 38, 39, 40, 41]),
+        (45, 42, [42, 43, 44, 45, 46, 47]),
+    ] {
         let centre = mean(lm, &ids);
         let best = loops
             .iter()
@@ -142,7 +153,9 @@ pub fn find_lids(mesh: &Mesh, lm: &[Vec3; 68]) -> Option<[EyeLids; 2]> {
             .1;
         let nearest = |target: Vec3| {
             best.iter().enumerate().min_by(|a, b| {
-                (mesh.positions[*a.1 as usize] - target).length().total_cmp(&(mesh.positions[*b.1 as usize] - target).length())
+                (mesh.positions[*a.1 as usize] - target)
+                    .length()
+                    .total_cmp(&(mesh.positions[*b.1 as usize] - target).length())
             })
         };
         let (ia, _) = nearest(lm[outer])?;
@@ -232,7 +245,13 @@ pub fn lids_through_landmarks(mesh: &Mesh, lm: &Landmarks68) -> Option<[EyeLids;
         out.sort_by(|p, q| mesh.positions[*p as usize].x.total_cmp(&mesh.positions[*q as usize].x));
         Some(out)
     };
-    let right = EyeLids { upper: chain(&[36, 37, 38, 39])?, lower: chain(&[39, 40, 41, 36])? };
-    let left = EyeLids { upper: chain(&[42, 43, 44, 45])?, lower: chain(&[45, 46, 47, 42])? };
+    let right = EyeLids {
+        upper: chain(&[36, 37, 38, 39])?,
+        lower: chain(&[39, 40, 41, 36])?,
+    };
+    let left = EyeLids {
+        upper: chain(&[42, 43, 44, 45])?,
+        lower: chain(&[45, 46, 47, 42])?,
+    };
     Some([right, left])
 }

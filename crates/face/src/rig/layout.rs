@@ -128,7 +128,8 @@ pub struct MuscleLayout {
 pub const LAYOUT_FORMAT: &str = "tension-muscle-layout/1";
 
 /// The default layout, shipped in `assets/face/muscles.json`.
-pub const DEFAULT_LAYOUT_JSON: &str = include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/face/muscles.json"));
+pub const DEFAULT_LAYOUT_JSON: &str =
+    include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/face/muscles.json"));
 
 /// A layout that cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -175,7 +176,10 @@ impl MuscleLayout {
 
     /// Reads a layout file.
     pub fn load(path: &Path) -> Result<MuscleLayout, LayoutError> {
-        let text = std::fs::read_to_string(path).map_err(|source| LayoutError::Io { path: path.to_path_buf(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| LayoutError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
         Self::from_json_str(&text, &path.display().to_string())
     }
 
@@ -192,12 +196,22 @@ impl MuscleLayout {
     }
 
     fn validate(&self, file: &str) -> Result<(), LayoutError> {
-        let top = |why: String| LayoutError::Invalid { file: file.into(), entry: usize::MAX, muscle: "-".into(), why };
+        let top = |why: String| LayoutError::Invalid {
+            file: file.into(),
+            entry: usize::MAX,
+            muscle: "-".into(),
+            why,
+        };
         if self.format != LAYOUT_FORMAT {
-            return Err(top(format!("format must be \"{LAYOUT_FORMAT}\", got \"{}\"", self.format)));
+            return Err(top(format!(
+                "format must be \"{LAYOUT_FORMAT}\", got \"{}\"",
+                self.format
+            )));
         }
         if self.scale.from >= 68 || self.scale.to >= 68 || self.scale.from == self.scale.to {
-            return Err(top("scale.from and scale.to must be two different landmarks 0-67".into()));
+            return Err(top(
+                "scale.from and scale.to must be two different landmarks 0-67".into()
+            ));
         }
         if !(self.scale.reference_cm.is_finite() && self.scale.reference_cm > 0.0) {
             return Err(top("scale.reference_cm must be positive".into()));
@@ -205,17 +219,30 @@ impl MuscleLayout {
         if !(self.jaw.max_open_deg.is_finite() && (0.0..=60.0).contains(&self.jaw.max_open_deg)) {
             return Err(top("jaw.max_open_deg must be in [0, 60]".into()));
         }
-        if !(self.lids.raise_cm.is_finite() && self.lids.tighten_cm.is_finite() && self.lids.raise_cm >= 0.0 && self.lids.tighten_cm >= 0.0) {
-            return Err(top("lids.raise_cm and lids.tighten_cm must be finite and non-negative".into()));
+        if !(self.lids.raise_cm.is_finite()
+            && self.lids.tighten_cm.is_finite()
+            && self.lids.raise_cm >= 0.0
+            && self.lids.tighten_cm >= 0.0)
+        {
+            return Err(top(
+                "lids.raise_cm and lids.tighten_cm must be finite and non-negative".into()
+            ));
         }
         for (i, m) in self.muscles.iter().enumerate() {
-            let bad = |why: &str| LayoutError::Invalid { file: file.into(), entry: i, muscle: m.muscle.name().to_string(), why: why.into() };
+            let bad = |why: &str| LayoutError::Invalid {
+                file: file.into(),
+                entry: i,
+                muscle: m.muscle.name().to_string(),
+                why: why.into(),
+            };
             let anchors: Vec<(&str, &Option<Anchor>)> = match m.kind {
                 LayoutKind::Linear => vec![("origin", &m.origin), ("insertion", &m.insertion)],
                 LayoutKind::Sphincter => vec![("centre", &m.centre)],
             };
             for (name, a) in anchors {
-                let a = a.as_ref().ok_or_else(|| bad(&format!("{name} is required for a {:?} muscle", m.kind)))?;
+                let a = a
+                    .as_ref()
+                    .ok_or_else(|| bad(&format!("{name} is required for a {:?} muscle", m.kind)))?;
                 if a.at.is_empty() || a.at.iter().any(|&l| l >= 68) {
                     return Err(bad(&format!("{name}.at must list landmarks 0-67")));
                 }
@@ -224,7 +251,9 @@ impl MuscleLayout {
                 }
             }
             if m.kind == LayoutKind::Sphincter {
-                let ax = m.semi_axes_cm.ok_or_else(|| bad("semi_axes_cm is required for a sphincter"))?;
+                let ax = m
+                    .semi_axes_cm
+                    .ok_or_else(|| bad("semi_axes_cm is required for a sphincter"))?;
                 if ax.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
                     return Err(bad("semi_axes_cm must be positive"));
                 }
@@ -245,7 +274,11 @@ impl MuscleLayout {
                 return Err(bad("spread_cm must be finite and non-negative"));
             }
             if m.midline != m.muscle.is_midline() {
-                return Err(bad(if m.muscle.is_midline() { "this muscle is unpaired: mark it \"midline\": true" } else { "this muscle is paired: it cannot be midline" }));
+                return Err(bad(if m.muscle.is_midline() {
+                    "this muscle is unpaired: mark it \"midline\": true"
+                } else {
+                    "this muscle is paired: it cannot be midline"
+                }));
             }
         }
         Ok(())

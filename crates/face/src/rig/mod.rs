@@ -36,7 +36,15 @@ pub struct RigInput<'a> {
 impl<'a> RigInput<'a> {
     /// A head with no hints: everything is estimated from the landmarks.
     pub fn new(mesh: &'a Mesh, landmarks: &'a Landmarks68) -> Self {
-        Self { mesh, landmarks, tissue_depth_cm: None, jaw_weights: None, jaw_hinge: None, lids: None, eye_centres: None }
+        Self {
+            mesh,
+            landmarks,
+            tissue_depth_cm: None,
+            jaw_weights: None,
+            jaw_hinge: None,
+            lids: None,
+            eye_centres: None,
+        }
     }
 
     /// The generated head, with all the hints it knows by construction.
