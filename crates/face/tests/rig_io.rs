@@ -1,0 +1,132 @@
+//! The rig's inputs and outputs: layout files and their errors, bad hints, bad notation, timeline
+//! playback with the muscle status saved per frame as CSV, and the embedding calls.
+
+use face::rig::layout::LayoutError;
+use face::rig::{Face, MuscleLayout, RigConfig, RigError, RigInput};
+use face::{HeadParams, generate_head};
+use glam::Vec3;
+
+fn small_face() -> Face {
+    let head = generate_head(&HeadParams::default(), 2500).expect("head");
+    let layout = MuscleLayout::default_layout().expect("layout");
+    Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), Face::default_solver_config()).expect("rig")
+}
+
+fn assets() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets")
+}
+
+#[test]
+fn the_shipped_layout_loads_from_its_file_and_round_trips() {
+    let from_file = MuscleLayout::load(&assets().join("face/muscles.json")).expect("file");
+    assert_eq!(from_file, MuscleLayout::default_layout().expect("compiled in"));
+    let again = MuscleLayout::from_json_str(&from_file.to_json_string(), "<round trip>").expect("re-read");
+    assert_eq!(again, from_file);
+}
+
+#[test]
+fn bad_layouts_are_typed_errors_that_say_where() {
+    let good = MuscleLayout::default_layout().expect("layout").to_json_string();
+    // An unknown field: serde names it, with line and column.
+    let typo = good.replacen("\"head_radius_cm\"", "\"head_radius\"", 1);
+    match MuscleLayout::from_json_str(&typo, "typo.json") {
+        Err(LayoutError::Json { file, line, message, .. }) => {
+            assert_eq!(file, "typo.json");
+            assert!(line > 1 && message.contains("head_radius"), "{line}: {message}");
+        }
+        other => panic!("expected a JSON error, got {other:?}"),
+    }
+    // A landmark that does not exist.
+    let mut l = MuscleLayout::default_layout().expect("layout");
+    l.muscles[3].origin.as_mut().expect("linear").at = vec![70];
+    let text = l.to_json_string();
+    match MuscleLayout::from_json_str(&text, "lm.json") {
+        Err(LayoutError::Invalid { entry, why, .. }) => assert!(entry == 3 && why.contains("0-67"), "{entry}: {why}"),
+        other => panic!("expected an invalid entry, got {other:?}"),
+    }
+    // A paired muscle marked as midline.
+    let mut l = MuscleLayout::default_layout().expect("layout");
+    let zyg = l.muscles.iter().position(|m| m.muscle == facs::Muscle::ZygomaticusMajor).expect("zygomaticus");
+    l.muscles[zyg].midline = true;
+    assert!(matches!(MuscleLayout::from_json_str(&l.to_json_string(), "m.json"), Err(LayoutError::Invalid { entry, .. }) if entry == zyg));
+    // Negative force, wrong format tag, missing file.
+    let neg = good.replacen("\"max_force\": 1.6", "\"max_force\": -1.0", 1);
+    assert!(matches!(MuscleLayout::from_json_str(&neg, "n.json"), Err(LayoutError::Invalid { .. })));
+    let fmt = good.replacen("tension-muscle-layout/1", "something-else/9", 1);
+    assert!(matches!(MuscleLayout::from_json_str(&fmt, "f.json"), Err(LayoutError::Invalid { .. })));
+    assert!(matches!(MuscleLayout::load(std::path::Path::new("/no/such/layout.json")), Err(LayoutError::Io { .. })));
+}
+
+#[test]
+fn hints_that_do_not_fit_the_mesh_are_errors() {
+    let head = generate_head(&HeadParams::default(), 2500).expect("head");
+    let layout = MuscleLayout::default_layout().expect("layout");
+    let short = vec![0.5f32; 10];
+    let mut input = RigInput::generated(&head);
+    input.tissue_depth_cm = Some(&short);
+    assert!(matches!(Face::new(input, &layout, &RigConfig::default(), Face::default_solver_config()), Err(RigError::Hint(_))));
+    let bad = vec![f32::NAN; head.mesh.positions.len()];
+    let mut input = RigInput::generated(&head);
+    input.tissue_depth_cm = Some(&bad);
+    assert!(matches!(Face::new(input, &layout, &RigConfig::default(), Face::default_solver_config()), Err(RigError::Hint(_))));
+}
+
+#[test]
+fn bad_notation_is_an_error_and_the_face_stays_as_it_was() {
+    let mut f = small_face();
+    let before = f.skin_positions();
+    match f.pose("1+3+12") {
+        Err(RigError::Facs(msg)) => assert!(msg.contains('3'), "{msg}"),
+        other => panic!("expected a FACS error, got {other:?}"),
+    }
+    assert_eq!(f.skin_positions(), before);
+}
+
+#[test]
+fn a_timeline_plays_frame_by_frame_and_the_muscle_status_saves_as_csv() {
+    let mut f = small_face();
+    let tl = facs::Timeline::load(&assets().join("facs/smile_then_cheek.timeline.json")).expect("timeline");
+    let fps = 10.0;
+    let expected = tl.frame_times(fps).count();
+    let mut csv = vec![facs::muscle_status_csv_header()];
+    let mut zyg = Vec::new();
+    let mut corner = Vec::new();
+    let n = f
+        .play(&tl, fps, |face, frame| {
+            csv.push(frame.muscles.csv_row());
+            zyg.push(frame.muscles.get(facs::Muscle::ZygomaticusMajor, facs::Side::Left));
+            corner.push(face.landmark_positions()[54].y);
+            assert!(frame.increment.report.converged);
+        })
+        .expect("play");
+    assert_eq!(n, expected);
+    assert_eq!(csv.len(), n + 1);
+    // Every row reads back as the status it was written from.
+    for row in &csv[1..] {
+        facs::MuscleStatus::from_csv_row(row).expect("a saved row reads back");
+    }
+    // The smile rises and the corner follows it.
+    let peak = zyg.iter().cloned().fold(0.0, f32::max);
+    assert!(peak >= 0.5, "the timeline smiles: {peak}");
+    let at_peak = zyg.iter().position(|&z| z == peak).expect("peak");
+    assert!(corner[at_peak] > corner[0] + 0.1, "the left corner rose: {} -> {}", corner[0], corner[at_peak]);
+}
+
+#[test]
+fn an_embedding_engine_reads_positions_and_normals_into_its_own_buffers() {
+    let mut f = small_face();
+    let n = f.vertex_count();
+    let mut positions = vec![Vec3::ZERO; n];
+    let mut normals = vec![Vec3::ZERO; n];
+    f.pose("6+12").expect("smile");
+    f.write_skin_positions(&mut positions);
+    f.write_skin_normals(&positions, &mut normals);
+    assert!(positions.iter().all(|p| p.is_finite()));
+    let nose_tip = f.landmarks().0[30] as usize;
+    assert!(normals[nose_tip].z > 0.7, "the nose tip faces the viewer: {}", normals[nose_tip]);
+    assert!(normals.iter().all(|v| (v.length() - 1.0).abs() < 1.0e-3 || *v == Vec3::ZERO));
+    // State persists: relaxing returns the mouth towards neutral.
+    let smiling = f.landmark_positions()[48];
+    f.relax().expect("relax");
+    assert!(f.landmark_positions()[48].y < smiling.y);
+}
