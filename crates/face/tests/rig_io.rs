@@ -9,7 +9,13 @@ use glam::Vec3;
 fn small_face() -> Face {
     let head = generate_head(&HeadParams::default(), 2500).expect("head");
     let layout = MuscleLayout::default_layout().expect("layout");
-    Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), Face::default_solver_config()).expect("rig")
+    Face::new(
+        RigInput::generated(&head),
+        &layout,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )
+    .expect("rig")
 }
 
 fn assets() -> std::path::PathBuf {
@@ -30,7 +36,9 @@ fn bad_layouts_are_typed_errors_that_say_where() {
     // An unknown field: serde names it, with line and column.
     let typo = good.replacen("\"head_radius_cm\"", "\"head_radius\"", 1);
     match MuscleLayout::from_json_str(&typo, "typo.json") {
-        Err(LayoutError::Json { file, line, message, .. }) => {
+        Err(LayoutError::Json {
+            file, line, message, ..
+        }) => {
             assert_eq!(file, "typo.json");
             assert!(line > 1 && message.contains("head_radius"), "{line}: {message}");
         }
@@ -46,15 +54,30 @@ fn bad_layouts_are_typed_errors_that_say_where() {
     }
     // A paired muscle marked as midline.
     let mut l = MuscleLayout::default_layout().expect("layout");
-    let zyg = l.muscles.iter().position(|m| m.muscle == facs::Muscle::ZygomaticusMajor).expect("zygomaticus");
+    let zyg = l
+        .muscles
+        .iter()
+        .position(|m| m.muscle == facs::Muscle::ZygomaticusMajor)
+        .expect("zygomaticus");
     l.muscles[zyg].midline = true;
-    assert!(matches!(MuscleLayout::from_json_str(&l.to_json_string(), "m.json"), Err(LayoutError::Invalid { entry, .. }) if entry == zyg));
+    assert!(
+        matches!(MuscleLayout::from_json_str(&l.to_json_string(), "m.json"), Err(LayoutError::Invalid { entry, .. }) if entry == zyg)
+    );
     // Negative force, wrong format tag, missing file.
     let neg = good.replacen("\"max_force\": 1.6", "\"max_force\": -1.0", 1);
-    assert!(matches!(MuscleLayout::from_json_str(&neg, "n.json"), Err(LayoutError::Invalid { .. })));
+    assert!(matches!(
+        MuscleLayout::from_json_str(&neg, "n.json"),
+        Err(LayoutError::Invalid { .. })
+    ));
     let fmt = good.replacen("tension-muscle-layout/1", "something-else/9", 1);
-    assert!(matches!(MuscleLayout::from_json_str(&fmt, "f.json"), Err(LayoutError::Invalid { .. })));
-    assert!(matches!(MuscleLayout::load(std::path::Path::new("/no/such/layout.json")), Err(LayoutError::Io { .. })));
+    assert!(matches!(
+        MuscleLayout::from_json_str(&fmt, "f.json"),
+        Err(LayoutError::Invalid { .. })
+    ));
+    assert!(matches!(
+        MuscleLayout::load(std::path::Path::new("/no/such/layout.json")),
+        Err(LayoutError::Io { .. })
+    ));
 }
 
 #[test]
@@ -64,11 +87,17 @@ fn hints_that_do_not_fit_the_mesh_are_errors() {
     let short = vec![0.5f32; 10];
     let mut input = RigInput::generated(&head);
     input.tissue_depth_cm = Some(&short);
-    assert!(matches!(Face::new(input, &layout, &RigConfig::default(), Face::default_solver_config()), Err(RigError::Hint(_))));
+    assert!(matches!(
+        Face::new(input, &layout, &RigConfig::default(), Face::default_solver_config()),
+        Err(RigError::Hint(_))
+    ));
     let bad = vec![f32::NAN; head.mesh.positions.len()];
     let mut input = RigInput::generated(&head);
     input.tissue_depth_cm = Some(&bad);
-    assert!(matches!(Face::new(input, &layout, &RigConfig::default(), Face::default_solver_config()), Err(RigError::Hint(_))));
+    assert!(matches!(
+        Face::new(input, &layout, &RigConfig::default(), Face::default_solver_config()),
+        Err(RigError::Hint(_))
+    ));
 }
 
 #[test]
@@ -109,7 +138,12 @@ fn a_timeline_plays_frame_by_frame_and_the_muscle_status_saves_as_csv() {
     let peak = zyg.iter().cloned().fold(0.0, f32::max);
     assert!(peak >= 0.5, "the timeline smiles: {peak}");
     let at_peak = zyg.iter().position(|&z| z == peak).expect("peak");
-    assert!(corner[at_peak] > corner[0] + 0.1, "the left corner rose: {} -> {}", corner[0], corner[at_peak]);
+    assert!(
+        corner[at_peak] > corner[0] + 0.1,
+        "the left corner rose: {} -> {}",
+        corner[0],
+        corner[at_peak]
+    );
 }
 
 #[test]
@@ -123,8 +157,16 @@ fn an_embedding_engine_reads_positions_and_normals_into_its_own_buffers() {
     f.write_skin_normals(&positions, &mut normals);
     assert!(positions.iter().all(|p| p.is_finite()));
     let nose_tip = f.landmarks().0[30] as usize;
-    assert!(normals[nose_tip].z > 0.7, "the nose tip faces the viewer: {}", normals[nose_tip]);
-    assert!(normals.iter().all(|v| (v.length() - 1.0).abs() < 1.0e-3 || *v == Vec3::ZERO));
+    assert!(
+        normals[nose_tip].z > 0.7,
+        "the nose tip faces the viewer: {}",
+        normals[nose_tip]
+    );
+    assert!(
+        normals
+            .iter()
+            .all(|v| (v.length() - 1.0).abs() < 1.0e-3 || *v == Vec3::ZERO)
+    );
     // State persists: relaxing returns the mouth towards neutral.
     let smiling = f.landmark_positions()[48];
     f.relax().expect("relax");

@@ -284,10 +284,10 @@ impl NetBuilder {
         if muscle.fibers.is_empty() {
             return Err(bad("a muscle needs at least one fiber".into()));
         }
-        if let MuscleKind::Sphincter { normal } = muscle.kind {
-            if !(normal.is_finite() && normal.length() > 0.0) {
-                return Err(bad("sphincter plane normal must be finite and non-zero".into()));
-            }
+        if let MuscleKind::Sphincter { normal } = muscle.kind
+            && !(normal.is_finite() && normal.length() > 0.0)
+        {
+            return Err(bad("sphincter plane normal must be finite and non-zero".into()));
         }
         for (f, fiber) in muscle.fibers.iter().enumerate() {
             self.check_point("fiber muscle point", fiber.muscle_point)?;

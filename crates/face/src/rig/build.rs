@@ -218,10 +218,12 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             skin_law
         };
         b.add_arc(a, c, law)?;
-        if let [o1, o2] = opp[..] {
-            if o1 != o2 && !both_fixed(o1, o2) && pos[o1 as usize] != pos[o2 as usize] {
-                b.add_arc(o1, o2, bend_law)?;
-            }
+        if let [o1, o2] = opp[..]
+            && o1 != o2
+            && !both_fixed(o1, o2)
+            && pos[o1 as usize] != pos[o2 as usize]
+        {
+            b.add_arc(o1, o2, bend_law)?;
         }
     }
     // Tissue: straight down to the bone point under the vertex, and slanted to its neighbours' bone points.
@@ -257,7 +259,9 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
 
     // Muscles.
     let eligible: Vec<bool> = (0..n).map(|i| !kinematic[i]).collect();
-    let mut groups: BTreeMap<(Muscle, Side), (Option<MuscleKind>, Vec<Fiber>, f32)> = BTreeMap::new();
+    // Per muscle and side: its kind, its fibers and their summed peak force.
+    type Group = (Option<MuscleKind>, Vec<Fiber>, f32);
+    let mut groups: BTreeMap<(Muscle, Side), Group> = BTreeMap::new();
     let mut fibers_out = Vec::new();
     for entry in &layout.muscles {
         let sides: &[Side] = if entry.midline {

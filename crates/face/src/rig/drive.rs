@@ -223,12 +223,12 @@ impl Face {
     ) -> Result<Vec<Increment>, RigError> {
         let change = self.change_to(muscles, rigid);
         let n = self.increments;
-        let start = (self.muscles.clone(), self.rigid.clone());
+        let start = (self.muscles.clone(), self.rigid);
         let mut frames = Vec::new();
-        let mut it = tension_core::Increments::new(&mut self.solver, &change, n, IncrementPolicy::Converge)?;
+        let it = tension_core::Increments::new(&mut self.solver, &change, n, IncrementPolicy::Converge)?;
         let mut k = 0usize;
         let mut reports = Vec::new();
-        while let Some(inc) = it.next() {
+        for inc in it {
             let inc = inc?;
             k += 1;
             let t = k as f32 / n as f32;
@@ -236,7 +236,7 @@ impl Face {
             reports.push(inc);
         }
         self.muscles = muscles.clone();
-        self.rigid = rigid.clone();
+        self.rigid = *rigid;
         // Frames are reported after the solver is released, from the increments' statuses and reports.
         for (i, (m, r, inc)) in frames.iter().enumerate() {
             on_frame(
@@ -295,7 +295,7 @@ impl Face {
 }
 
 fn lerp_rigid(a: &RigidStatus, b: &RigidStatus, t: f32) -> RigidStatus {
-    let mut out = b.clone();
+    let mut out = *b;
     let l = |x: f32, y: f32| x + (y - x) * t;
     out.jaw_open = l(a.jaw_open, b.jaw_open);
     out.lips_part = l(a.lips_part, b.lips_part);

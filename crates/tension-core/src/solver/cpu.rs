@@ -61,16 +61,16 @@ pub fn advance(net: &TensionNet, input: &SweepInput, i: usize, force: Vec3, k_su
 /// One reference sweep over all points, writing the new positions to `out`.
 pub fn sweep(net: &TensionNet, input: &SweepInput, out: &mut [[f32; 4]]) -> SweepStats {
     let mut stats = SweepStats::default();
-    for i in 0..net.point_count() {
+    for (i, o) in out.iter_mut().enumerate().take(net.point_count()) {
         if !net.kinds[i].is_free() {
-            out[i] = input.x[i];
+            *o = input.x[i];
             continue;
         }
         let ext = Vec3::from_slice(&input.ext[i]);
         let (force, k_sum, min_slack) = gather(net, input.x, ext, i);
         let (new, residual) = advance(net, input, i, force, k_sum, min_slack);
         stats.record(i as u32, new, residual, Vec3::from_slice(&input.x[i]));
-        out[i] = [new.x, new.y, new.z, 0.0];
+        *o = [new.x, new.y, new.z, 0.0];
     }
     stats
 }

@@ -176,6 +176,15 @@ pub fn project_floor(p: Vec3, floor: &FloorRecord, x: &[[f32; 4]]) -> Vec3 {
     if depth < 0.0 { p - n * depth } else { p }
 }
 
+/// What the one-pass wave reads and writes of a solver.
+pub(crate) struct WaveParts<'a> {
+    pub net: &'a TensionNet,
+    pub x: &'a mut Vec<[f32; 4]>,
+    pub ext: &'a [[f32; 4]],
+    pub floors: &'a [FloorRecord],
+    pub forced: &'a [u32],
+}
+
 /// The tension net in motion: positions, muscle activations, applied forces and hinge angles.
 #[derive(Debug, Clone)]
 pub struct Solver {
@@ -606,9 +615,15 @@ impl Solver {
         Ok(())
     }
 
-    pub(crate) fn wave_parts(&mut self) -> (&TensionNet, &mut Vec<[f32; 4]>, &[[f32; 4]], &[FloorRecord], &[u32]) {
+    pub(crate) fn wave_parts(&mut self) -> WaveParts<'_> {
         self.update_external_forces();
-        (&self.net, &mut self.x, &self.ext, &self.floors, &self.forced)
+        WaveParts {
+            net: &self.net,
+            x: &mut self.x,
+            ext: &self.ext,
+            floors: &self.floors,
+            forced: &self.forced,
+        }
     }
 
     /// Bytes held by the solver's state arrays plus its net.

@@ -13,7 +13,13 @@ use std::collections::VecDeque;
 /// Runs one reflection wave and reports the residual it leaves behind.
 pub fn one_pass(solver: &mut Solver) -> Result<SolveReport, SolveError> {
     let gamma = solver.config().gamma;
-    let (net, x, ext, floors, forced) = solver.wave_parts();
+    let super::WaveParts {
+        net,
+        x,
+        ext,
+        floors,
+        forced,
+    } = solver.wave_parts();
     let n = net.point_count();
     let mut seen = vec![false; n];
     let mut queue: VecDeque<u32> = VecDeque::new();
