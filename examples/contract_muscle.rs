@@ -10,10 +10,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let head = sh.centre();
     let rest = sh.net.rest_positions()[head as usize];
     let mut solver = Solver::new(sh.net, SolverConfig::default());
-    let frames = solver.apply_in_increments(&StatusChange::activations([(muscle, 1.0)]), 4, IncrementPolicy::Converge, |inc, s| {
-        let d = s.position(head) - rest;
-        println!("increment {}/{}: head moved ({:+.4}, {:+.4}, {:+.4}) cm after {} sweeps", inc.step, inc.of, d.x, d.y, d.z, inc.report.sweeps);
-    })?;
-    println!("{} frames, all converged: {}", frames.len(), frames.iter().all(|f| f.report.converged));
+    let frames = solver.apply_in_increments(
+        &StatusChange::activations([(muscle, 1.0)]),
+        4,
+        IncrementPolicy::Converge,
+        |inc, s| {
+            let d = s.position(head) - rest;
+            println!(
+                "increment {}/{}: head moved ({:+.4}, {:+.4}, {:+.4}) cm after {} sweeps",
+                inc.step, inc.of, d.x, d.y, d.z, inc.report.sweeps
+            );
+        },
+    )?;
+    println!(
+        "{} frames, all converged: {}",
+        frames.len(),
+        frames.iter().all(|f| f.report.converged)
+    );
     Ok(())
 }

@@ -1,0 +1,132 @@
+//! What an animation is made of before it is solved: per-frame times and AU intensities, from a
+//! ramp from neutral to an AU set (or an emotion), a facs JSON timeline or an OpenFace CSV; and
+//! the default face.
+
+use std::path::Path;
+
+use face::rig::{MuscleLayout, RigConfig, RigInput};
+use face::{Face, GeneratedHead, HeadParams, generate_head};
+use facs::{AuIntensities, AuSet, IntensityScale, MuscleTable, OpenFaceRecording, Timeline};
+
+use crate::error::AnimateError;
+use crate::pipeline::{FrameJob, FrameSink};
+use crate::render_face::{FacePose, FaceStyle, View};
+
+/// Vertex count of the default head used for animation (about 7k: fast to solve and bake).
+pub const DEFAULT_RESOLUTION: usize = 7_000;
+
+/// Frames to solve: their times (s) and AU intensities.
+#[derive(Clone, Debug, Default)]
+pub struct FramePlan {
+    /// Time of each frame, seconds.
+    pub times: Vec<f64>,
+    /// AU intensities of each frame.
+    pub intensities: Vec<AuIntensities>,
+}
+
+impl FramePlan {
+    /// Number of frames.
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Whether there are no frames.
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    /// From neutral (frame 0) to `set` (the last frame) in `frames` frames, linear in intensity,
+    /// frame `i` at `i / fps` seconds. One frame is the apex alone.
+    pub fn ramp(set: &AuSet, scale: &IntensityScale, frames: usize, fps: f64) -> FramePlan {
+        let apex = set.to_intensities(scale);
+        let frames = frames.max(1);
+        let mut plan = FramePlan::default();
+        for i in 0..frames {
+            let t = if frames == 1 {
+                1.0
+            } else {
+                i as f32 / (frames - 1) as f32
+            };
+            let mut at = AuIntensities::new();
+            for (au, lat, v) in apex.iter() {
+                at.set(au, lat, v * t);
+            }
+            plan.times.push(i as f64 / fps);
+            plan.intensities.push(at);
+        }
+        plan
+    }
+
+    /// A timeline sampled at `fps` from 0 to its end (at most `max_frames` frames).
+    pub fn timeline(timeline: &Timeline, scale: &IntensityScale, fps: f64, max_frames: Option<usize>) -> FramePlan {
+        let mut plan = FramePlan::default();
+        for t in timeline.frame_times(fps).take(max_frames.unwrap_or(usize::MAX)) {
+            plan.times.push(t);
+            plan.intensities.push(timeline.sample(t, scale));
+        }
+        plan
+    }
+}
+
+/// Parses FACS notation or an emotion name (`R1+2B+4C`, `surprise`).
+pub fn parse_aus(notation: &str) -> Result<AuSet, AnimateError> {
+    AuSet::parse(notation).map_err(|e| AnimateError::Facs(format!("--aus `{notation}`: {e}")))
+}
+
+/// Reads a timeline: an OpenFace CSV (by a `.csv` extension or a first line starting `frame`)
+/// or the facs JSON timeline.
+pub fn load_timeline(path: &Path, scale: &IntensityScale) -> Result<Timeline, AnimateError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| AnimateError::Facs(format!("cannot read timeline {}: {e}", path.display())))?;
+    let is_csv = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+        || text.trim_start().to_ascii_lowercase().starts_with("frame");
+    if is_csv {
+        let rec = OpenFaceRecording::from_csv_str(&text)
+            .map_err(|e| AnimateError::Facs(format!("{}: {e}", path.display())))?;
+        Ok(rec.to_timeline(scale))
+    } else {
+        Timeline::from_json_str(&text).map_err(|e| AnimateError::Facs(format!("{}: {e}", path.display())))
+    }
+}
+
+/// The default head at `resolution` vertices and its rigged face.
+pub fn default_face(resolution: usize) -> Result<(GeneratedHead, Face), AnimateError> {
+    let head = generate_head(&HeadParams::default(), resolution)?;
+    let layout = MuscleLayout::default_layout().map_err(face::RigError::from)?;
+    let face = Face::new(
+        RigInput::generated(&head),
+        &layout,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )?;
+    Ok((head, face))
+}
+
+/// Solves `plan` on `face` frame by frame (each change in the face's configured increments,
+/// warm-started from the last frame) and sends each frame to `sink` as `frame_0000.png`, ...
+pub fn solve_plan(
+    face: &mut Face,
+    plan: &FramePlan,
+    table: &MuscleTable,
+    view: View,
+    style: FaceStyle,
+    sink: &mut FrameSink,
+) -> Result<(), AnimateError> {
+    for (index, intens) in plan.intensities.iter().enumerate() {
+        let (muscles, rigid) = intens.to_status(table);
+        face.apply_status(&muscles, &rigid, |_, _| {})?;
+        let job = FrameJob {
+            index,
+            name: format!("frame_{index:04}.png"),
+            view,
+            style,
+            pose: FacePose::capture(face),
+            muscles,
+            rigid,
+        };
+        if !sink.send(job) {
+            break;
+        }
+    }
+    Ok(())
+}

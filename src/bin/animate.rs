@@ -1,0 +1,436 @@
+//! `animate`: FACS in, frames out.
+//!
+//! With no arguments it reproduces the seed paper's Fig. 4 series on the default head into
+//! `./out/` (every action at intensity E). With `--aus` (notation or an emotion name) it animates
+//! from neutral to that expression; with `--timeline` it plays a facs JSON timeline or an
+//! OpenFace CSV. Frames go to `--out` as `frame_0000.png`, ... plus `landmarks2d.json`; a contact
+//! sheet, a glTF with morph targets, OBJs per frame and the muscle status CSV on request.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use clap::{Parser, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use tension::animation::{DEFAULT_RESOLUTION, FramePlan, default_face, load_timeline, parse_aus, solve_plan};
+use tension::bake::{bake_pose_count, bake_targets, target_weights};
+use tension::face::export::gltf::{GltfScene, MorphTarget, WeightsAnimation, save as save_gltf};
+use tension::face::rig::{MuscleLayout, RigConfig, RigInput};
+use tension::face::{Face, Mesh};
+use tension::facs::{IntensityScale, MuscleTable, RigidStatus, muscle_status_csv_header};
+use tension::pipeline::{FrameOutputs, export_frames, landmarks_json, write_atomic};
+use tension::render::RenderConfig;
+use tension::sheet::{SheetLayout, contact_sheet};
+use tension::{FaceAssets, FaceRenderer, FaceStyle, View, fig4};
+
+/// Which solver runs the tension net.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Backend {
+    /// The GPU solver where the build has one, else the CPU (this build: the CPU, with a notice).
+    Auto,
+    /// The CPU solver (parallel).
+    Cpu,
+    /// The GPU solver (not in this build: exits with an error).
+    Gpu,
+}
+
+/// Muscle-driven facial animation (Platt & Badler 1981): FACS in, frames out.
+///
+/// With no arguments: the paper's Fig. 4 series on the default head into ./out/ (every action at
+/// intensity E), with a labelled contact sheet out/fig4.png.
+#[derive(Parser, Debug)]
+#[command(name = "animate", version, about, long_about)]
+struct Args {
+    /// The head: `default` (the generated head) or a mesh file (.obj, .gltf, .glb).
+    #[arg(long, value_name = "default|MESH", default_value = "default")]
+    face: String,
+    /// The 68 landmarks of an imported head (JSON), unless its glTF extras have them.
+    #[arg(long, value_name = "FILE")]
+    landmarks: Option<PathBuf>,
+    /// A muscle layout (JSON) instead of the shipped one.
+    #[arg(long, value_name = "FILE")]
+    layout: Option<PathBuf>,
+    /// Animate from neutral to this AU set (FACS notation like `R1+2B+4C`, or an emotion name).
+    #[arg(long, value_name = "NOTATION", conflicts_with = "timeline")]
+    aus: Option<String>,
+    /// Play a facs JSON timeline or an OpenFace CSV (by extension or content).
+    #[arg(long, value_name = "FILE")]
+    timeline: Option<PathBuf>,
+    /// Number of frames: of the --aus ramp (default 24), or at most this many of the timeline.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    frames: Option<u32>,
+    /// Frames per second (timeline sampling and the glTF animation's times).
+    #[arg(long, value_name = "F", default_value_t = 24.0, value_parser = parse_fps)]
+    fps: f64,
+    /// Solver increments per change of muscle status (the paper's n; each increment is solved
+    /// to convergence, only the last is a frame).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1000))]
+    increments: Option<u32>,
+    /// Image size in pixels.
+    #[arg(long, value_name = "WxH", default_value = "512x512", value_parser = parse_size)]
+    size: Size,
+    /// Camera preset of the frames.
+    #[arg(long, value_enum, default_value_t = View::Front)]
+    view: View,
+    /// How the frames are drawn.
+    #[arg(long, value_enum, default_value_t = FaceStyle::Shaded)]
+    style: FaceStyle,
+    /// Draw the 68 landmarks on the frames.
+    #[arg(long)]
+    show_landmarks: bool,
+    /// Output folder of the frames (frame_0000.png, ... and landmarks2d.json; Fig. 4's panels).
+    #[arg(long, value_name = "DIR", default_value = "out")]
+    out: PathBuf,
+    /// Also write a contact sheet of the frames (Fig. 4: where its sheet goes, default out/fig4.png).
+    #[arg(long, value_name = "FILE")]
+    sheet: Option<PathBuf>,
+    /// Also write a glTF (.glb or .gltf): the head with a morph target per AU and side and per
+    /// ARKit blendshape, and the animation of their weights.
+    #[arg(long, value_name = "FILE")]
+    gltf: Option<PathBuf>,
+    /// Also write one OBJ per frame (frame_0000.obj, ...), vertices in the input mesh's order.
+    #[arg(long, value_name = "DIR")]
+    obj_dir: Option<PathBuf>,
+    /// Also write the muscle and rigid status of every frame as CSV.
+    #[arg(long, value_name = "FILE")]
+    muscles_csv: Option<PathBuf>,
+    /// Solver backend.
+    #[arg(long, value_enum, default_value_t = Backend::Auto)]
+    backend: Backend,
+    /// Vertex count of the default head.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
+    resolution: usize,
+    /// Print nothing but errors.
+    #[arg(long, short)]
+    quiet: bool,
+}
+
+/// An image size.
+#[derive(Clone, Copy, Debug)]
+struct Size {
+    width: u32,
+    height: u32,
+}
+
+fn parse_size(s: &str) -> Result<Size, String> {
+    let (w, h) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT (e.g. 512x512)"))?;
+    let n = |v: &str| {
+        v.trim()
+            .parse::<u32>()
+            .map_err(|_| format!("`{s}` is not WIDTHxHEIGHT (e.g. 512x512)"))
+    };
+    let (width, height) = (n(w)?, n(h)?);
+    if width == 0 || height == 0 || width > 8192 || height > 8192 {
+        return Err(format!("`{s}`: width and height must be 1 to 8192 pixels"));
+    }
+    Ok(Size { width, height })
+}
+
+fn parse_fps(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(f) if f.is_finite() && f > 0.0 && f <= 1000.0 => Ok(f),
+        _ => Err(format!("`{s}` is not a frame rate in (0, 1000]")),
+    }
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("animate: error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// A head ready to animate: the rigged face, what it draws with, and its mesh (for OBJ and glTF).
+struct Head {
+    face: Face,
+    assets: FaceAssets,
+    mesh: Mesh,
+    eyes: Vec<(String, Mesh, Vec<[f32; 3]>)>,
+}
+
+fn load_face(args: &Args) -> Result<Head> {
+    if args.face == "default" {
+        if args.landmarks.is_some() {
+            bail!("--landmarks is for an imported head (--face MESH); the default head knows its own");
+        }
+        let (head, mut face) = if let Some(layout) = &args.layout {
+            let head = tension::face::generate_head(&tension::face::HeadParams::default(), args.resolution)?;
+            let layout = MuscleLayout::load(layout).with_context(|| format!("muscle layout {}", layout.display()))?;
+            let face = Face::new(
+                RigInput::generated(&head),
+                &layout,
+                &RigConfig::default(),
+                Face::default_solver_config(),
+            )?;
+            (head, face)
+        } else {
+            default_face(args.resolution)?
+        };
+        face.set_increments(args.increments.unwrap_or(4));
+        let eyes = head
+            .eyes
+            .iter()
+            .zip(["eye_right", "eye_left"])
+            .map(|(e, n)| (n.to_string(), e.mesh.clone(), e.colors.clone()))
+            .collect();
+        Ok(Head {
+            assets: FaceAssets::from_generated(&head),
+            mesh: head.mesh,
+            face,
+            eyes,
+        })
+    } else {
+        let path = Path::new(&args.face);
+        let imported = tension::face::load_head(path, args.landmarks.as_deref())?;
+        let Some(landmarks) = imported.landmarks else {
+            bail!(
+                "{} has no 68 landmarks: give them with --landmarks FILE (JSON)",
+                path.display()
+            );
+        };
+        let layout = match &args.layout {
+            Some(l) => MuscleLayout::load(l).with_context(|| format!("muscle layout {}", l.display()))?,
+            None => MuscleLayout::default_layout()?,
+        };
+        let mut face = Face::new(
+            RigInput::new(&imported.mesh, &landmarks),
+            &layout,
+            &RigConfig::default(),
+            Face::default_solver_config(),
+        )
+        .with_context(|| format!("rigging {}", path.display()))?;
+        face.set_increments(args.increments.unwrap_or(4));
+        Ok(Head {
+            face,
+            assets: FaceAssets::default(),
+            mesh: imported.mesh,
+            eyes: Vec::new(),
+        })
+    }
+}
+
+fn bar(len: usize, what: &str, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new(len as u64);
+    pb.set_style(
+        ProgressStyle::with_template("{msg:>10} [{bar:30}] {pos}/{len} {elapsed_precise}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    pb.set_message(what.to_string());
+    pb
+}
+
+fn run(args: &Args) -> Result<()> {
+    let started = Instant::now();
+    match args.backend {
+        Backend::Gpu => bail!("the GPU solver is not in this build: use --backend cpu (or auto)"),
+        Backend::Auto if !args.quiet => eprintln!("note: no GPU solver in this build; solving on the CPU"),
+        _ => {}
+    }
+    let scale = IntensityScale::default();
+    let table = MuscleTable::default();
+    let animating = args.aus.is_some() || args.timeline.is_some();
+    if !animating {
+        for (given, flag) in [
+            (args.obj_dir.is_some(), "--obj-dir"),
+            (args.muscles_csv.is_some(), "--muscles-csv"),
+            (args.frames.is_some(), "--frames"),
+        ] {
+            if given {
+                bail!("{flag} needs an animation: give --aus NOTATION or --timeline FILE");
+            }
+        }
+    }
+    // Everything that can be wrong with the input is checked before a file is written.
+    let plan = match (&args.aus, &args.timeline) {
+        (Some(aus), _) => Some(FramePlan::ramp(
+            &parse_aus(aus)?,
+            &scale,
+            args.frames.unwrap_or(24) as usize,
+            args.fps,
+        )),
+        (None, Some(path)) => {
+            let tl = load_timeline(path, &scale)?;
+            let plan = FramePlan::timeline(&tl, &scale, args.fps, args.frames.map(|f| f as usize));
+            if plan.is_empty() {
+                bail!("{}: the timeline has no frames", path.display());
+            }
+            Some(plan)
+        }
+        (None, None) => None,
+    };
+    if let Some(g) = &args.gltf {
+        let ext = g.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        if !matches!(ext.as_deref(), Some("glb" | "gltf")) {
+            bail!("--gltf {}: the file name must end in .glb or .gltf", g.display());
+        }
+    }
+    let mut head = load_face(args)?;
+    let config = RenderConfig {
+        width: args.size.width,
+        height: args.size.height,
+        msaa: true,
+    };
+    let mut renderer = FaceRenderer::new(&head.face, head.assets.clone(), config)?;
+    renderer.show_landmarks = args.show_landmarks;
+    let neutral = head.face.clone();
+    if !args.quiet {
+        eprintln!(
+            "head: {} vertices; drawing on {}",
+            head.face.vertex_count(),
+            renderer.renderer().adapter_summary()
+        );
+    }
+
+    let mut wrote: Vec<String> = Vec::new();
+    match &plan {
+        None => {
+            let sheet = args.sheet.clone().unwrap_or_else(|| args.out.join("fig4.png"));
+            let pb = bar(fig4::PANELS.len(), "fig. 4", args.quiet);
+            let out = fig4::render_fig4(&neutral, &mut renderer, &args.out, &sheet, Some(&pb))?;
+            pb.finish_and_clear();
+            for (p, panel) in out.panels.iter().zip(fig4::PANELS.iter()) {
+                wrote.push(format!("{}  ({})", p.display(), fig4::label(panel)));
+            }
+            wrote.push(format!("{}  (contact sheet)", out.sheet.display()));
+            wrote.push(format!("{}  (landmark pixels per panel)", out.landmarks.display()));
+        }
+        Some(plan) => {
+            for dir in [Some(&args.out), args.obj_dir.as_ref()].into_iter().flatten() {
+                std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+            }
+            let outputs = FrameOutputs {
+                png_dir: Some(args.out.clone()),
+                obj_dir: args.obj_dir.clone(),
+                obj_mesh: args.obj_dir.as_ref().map(|_| head.mesh.clone()),
+                thumbnail_width: args.sheet.as_ref().map(|_| (args.size.width / 2).clamp(64, 256)),
+                keep_images: false,
+            };
+            let pb = bar(plan.len(), "frames", args.quiet);
+            let (view, style) = (args.view, args.style);
+            let face = &mut head.face;
+            let report = export_frames(&mut renderer, &outputs, Some(&pb), |sink| {
+                solve_plan(face, plan, &table, view, style, sink)
+            })?;
+            pb.finish_and_clear();
+            let lm = args.out.join("landmarks2d.json");
+            write_atomic(
+                &lm,
+                landmarks_json(args.size.width, args.size.height, view, &report.landmarks_px).as_bytes(),
+            )?;
+            let t = report.times;
+            wrote.push(format!(
+                "{}/frame_0000.png .. frame_{:04}.png  ({} frames, {}x{}, {} {}; {:.1} frames/s: solve {:.1} ms, render {:.1} ms, encode {:.1} ms per frame)",
+                args.out.display(),
+                report.frames.saturating_sub(1),
+                report.frames,
+                args.size.width,
+                args.size.height,
+                view.name(),
+                style.name(),
+                report.frames as f64 / t.wall.as_secs_f64().max(1e-9),
+                t.solve.as_secs_f64() * 1e3 / report.frames.max(1) as f64,
+                t.render.as_secs_f64() * 1e3 / report.frames.max(1) as f64,
+                t.encode.as_secs_f64() * 1e3 / report.frames.max(1) as f64,
+            ));
+            if let Some(dir) = &args.obj_dir {
+                wrote.push(format!("{}/frame_0000.obj ..  ({} OBJs)", dir.display(), report.frames));
+            }
+            wrote.push(format!("{}  (68 landmark pixels per frame)", lm.display()));
+            if let Some(sheet) = &args.sheet {
+                let cells: Vec<_> = report
+                    .thumbnails
+                    .iter()
+                    .cloned()
+                    .enumerate()
+                    .map(|(i, img)| (img, format!("{i} {:.2}S", plan.times[i])))
+                    .collect();
+                let w = cells.first().map(|c| c.0.width()).unwrap_or(128);
+                let img = contact_sheet(&cells, SheetLayout::for_count(cells.len(), w));
+                tension::render::save_png_atomic(&img, sheet)
+                    .with_context(|| format!("cannot write {}", sheet.display()))?;
+                wrote.push(format!("{}  (contact sheet)", sheet.display()));
+            }
+            if let Some(csv) = &args.muscles_csv {
+                let mut text = format!(
+                    "frame,time_s,{},{}\n",
+                    muscle_status_csv_header(),
+                    RigidStatus::csv_header()
+                );
+                for (i, (m, r)) in report.status.iter().enumerate() {
+                    text.push_str(&format!("{i},{},{},{}\n", plan.times[i], m.csv_row(), r.csv_row()));
+                }
+                write_atomic(csv, text.as_bytes())?;
+                wrote.push(format!("{}  (muscle and rigid status per frame)", csv.display()));
+            }
+        }
+    }
+
+    if let Some(path) = &args.gltf {
+        let pb = bar(bake_pose_count(), "baking", args.quiet);
+        let targets = bake_targets(&neutral, &table, &|| pb.inc(1))?;
+        pb.finish_and_clear();
+        let base_positions = neutral.skin_positions();
+        let mut base = Mesh::new(base_positions, head.mesh.triangles.clone());
+        base.uvs = head.mesh.uvs.clone();
+        let morphs: Vec<MorphTarget> = targets
+            .iter()
+            .map(|t| MorphTarget {
+                name: t.name.clone(),
+                positions: t.positions.clone(),
+            })
+            .collect();
+        let animation = plan.as_ref().map(|plan| WeightsAnimation {
+            name: args.aus.clone().unwrap_or_else(|| "timeline".to_string()),
+            times_s: plan.times.iter().map(|&t| t as f32).collect(),
+            weights: plan.intensities.iter().map(|i| target_weights(&targets, i)).collect(),
+        });
+        let colors = head.assets.colors.clone();
+        let extra: Vec<(&str, &Mesh, Option<&[[f32; 3]]>)> = head
+            .eyes
+            .iter()
+            .map(|(n, m, c)| (n.as_str(), m, Some(c.as_slice())))
+            .collect();
+        let scene = GltfScene {
+            mesh: &base,
+            colors: colors.as_deref(),
+            targets: &morphs,
+            animation: animation
+                .as_ref()
+                .filter(|a| !morphs.is_empty() && !a.times_s.is_empty()),
+            extra_meshes: &extra,
+            landmarks68: Some(*neutral.landmarks()),
+        };
+        save_gltf(&scene, path).with_context(|| format!("cannot write {}", path.display()))?;
+        wrote.push(format!(
+            "{}  (glTF: {} morph targets{})",
+            path.display(),
+            morphs.len(),
+            if scene.animation.is_some() {
+                ", weights animation"
+            } else {
+                ""
+            }
+        ));
+    }
+
+    if !args.quiet {
+        println!("wrote:");
+        for w in &wrote {
+            println!("  {w}");
+        }
+        println!("in {:.1} s", started.elapsed().as_secs_f64());
+    }
+    Ok(())
+}

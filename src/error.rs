@@ -1,0 +1,38 @@
+//! The errors of the facade's exporters: what went wrong and with which file, printed by the
+//! `animate` binary as one line.
+
+use std::path::PathBuf;
+
+/// Why an export or a render could not be done.
+#[derive(Debug, thiserror::Error)]
+pub enum AnimateError {
+    /// Drawing failed (no adapter, bad scene, GPU error).
+    #[error("render: {0}")]
+    Render(#[from] render::RenderError),
+    /// The face could not be rigged or driven.
+    #[error(transparent)]
+    Rig(#[from] face::RigError),
+    /// A head could not be generated.
+    #[error(transparent)]
+    Head(#[from] face::HeadError),
+    /// A head could not be imported.
+    #[error(transparent)]
+    Import(#[from] face::ImportError),
+    /// The glTF could not be built or written.
+    #[error("glTF: {0}")]
+    Gltf(#[from] face::export::GltfExportError),
+    /// Bad FACS input (notation, timeline, OpenFace CSV).
+    #[error("{0}")]
+    Facs(String),
+    /// A file could not be written.
+    #[error("cannot write {path}: {message}")]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        message: String,
+    },
+    /// Something that should not happen (a worker thread panicked).
+    #[error("internal error: {0}")]
+    Internal(String),
+}

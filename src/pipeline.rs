@@ -1,0 +1,259 @@
+//! The frame exporter: solving, drawing and encoding overlap on three threads. The caller's
+//! thread solves and hands [`FrameJob`]s over a short queue to a render thread (which owns the
+//! [`FaceRenderer`]), which hands images to an encode thread that writes the PNGs (and OBJs)
+//! under temporary names and renames them. Results come back in frame order.
+
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
+use std::time::{Duration, Instant};
+
+use face::Mesh;
+use facs::{MuscleStatus, RigidStatus};
+use glam::Vec2;
+use image::RgbaImage;
+
+use crate::error::AnimateError;
+use crate::render_face::{FacePose, FaceRenderer, FaceStyle, View};
+use crate::sheet::thumbnail;
+
+/// One frame to draw, from the solver.
+#[derive(Clone, Debug)]
+pub struct FrameJob {
+    /// Frame number (0-based, in order).
+    pub index: usize,
+    /// File name of its PNG inside [`FrameOutputs::png_dir`] (e.g. `frame_0000.png`).
+    pub name: String,
+    /// Camera preset.
+    pub view: View,
+    /// Drawing style.
+    pub style: FaceStyle,
+    /// What to draw.
+    pub pose: FacePose,
+    /// The muscle status of the frame (for the CSV).
+    pub muscles: MuscleStatus,
+    /// The rigid status of the frame.
+    pub rigid: RigidStatus,
+}
+
+/// Where frames go.
+#[derive(Clone, Debug, Default)]
+pub struct FrameOutputs {
+    /// Folder for the PNGs, or `None` to draw without writing images.
+    pub png_dir: Option<PathBuf>,
+    /// Folder for one OBJ per frame (`frame_0000.obj`, ..., vertices in the mesh's order).
+    pub obj_dir: Option<PathBuf>,
+    /// The mesh whose triangles and uvs the OBJs use (positions are replaced per frame).
+    pub obj_mesh: Option<Mesh>,
+    /// Keep a thumbnail of each frame this wide (for a contact sheet).
+    pub thumbnail_width: Option<u32>,
+    /// Keep every full image (for callers that compose them, e.g. Fig. 4's sheet).
+    pub keep_images: bool,
+}
+
+/// Busy time of each stage over a whole export.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StageTimes {
+    /// Solving (the caller's thread, inside the producer).
+    pub solve: Duration,
+    /// Drawing and reading back.
+    pub render: Duration,
+    /// PNG encoding and writing (and OBJs).
+    pub encode: Duration,
+    /// Wall-clock time of the whole export.
+    pub wall: Duration,
+}
+
+/// What an export produced, in frame order.
+#[derive(Debug, Default)]
+pub struct ExportReport {
+    /// Number of frames.
+    pub frames: usize,
+    /// The files written (PNGs, OBJs), in order.
+    pub written: Vec<PathBuf>,
+    /// The 68 landmarks' pixel positions per frame.
+    pub landmarks_px: Vec<Vec<Option<Vec2>>>,
+    /// Muscle and rigid status per frame.
+    pub status: Vec<(MuscleStatus, RigidStatus)>,
+    /// Thumbnails when asked for.
+    pub thumbnails: Vec<RgbaImage>,
+    /// Full images when asked for.
+    pub images: Vec<RgbaImage>,
+    /// Stage timings.
+    pub times: StageTimes,
+}
+
+/// Sends frames from the producer to the render thread; returns `false` once the export has
+/// stopped (a later stage failed), so the producer can stop too.
+pub struct FrameSink {
+    tx: SyncSender<FrameJob>,
+    solve: Duration,
+    last: Instant,
+}
+
+impl FrameSink {
+    /// Hands `job` on. Time since the last call (or the start) counts as solving.
+    pub fn send(&mut self, job: FrameJob) -> bool {
+        self.solve += self.last.elapsed();
+        let ok = self.tx.send(job).is_ok();
+        self.last = Instant::now();
+        ok
+    }
+}
+
+struct Rendered {
+    job: FrameJob,
+    image: RgbaImage,
+    landmarks: Vec<Option<Vec2>>,
+}
+
+/// Runs an export: `produce` solves frames on this thread and sends them into the sink; a
+/// render thread draws them with `renderer`; an encode thread writes them to `outputs` and
+/// advances `progress` as frames are written. The first error of any stage is returned.
+pub fn export_frames(
+    renderer: &mut FaceRenderer,
+    outputs: &FrameOutputs,
+    progress: Option<&indicatif::ProgressBar>,
+    produce: impl FnOnce(&mut FrameSink) -> Result<(), AnimateError>,
+) -> Result<ExportReport, AnimateError> {
+    let start = Instant::now();
+    let (job_tx, job_rx) = sync_channel::<FrameJob>(2);
+    let (img_tx, img_rx) = sync_channel::<Rendered>(2);
+    let mut sink = FrameSink {
+        tx: job_tx,
+        solve: Duration::ZERO,
+        last: Instant::now(),
+    };
+    let (produced, rendered, encoded) = std::thread::scope(|s| {
+        let render = s.spawn(move || render_stage(renderer, job_rx, img_tx));
+        let encode = s.spawn(move || encode_stage(outputs, img_rx, progress));
+        let produced = produce(&mut sink);
+        drop(sink.tx);
+        let rendered = render
+            .join()
+            .unwrap_or_else(|_| Err(AnimateError::Internal("render thread panicked".into())));
+        let encoded = encode
+            .join()
+            .unwrap_or_else(|_| Err(AnimateError::Internal("encode thread panicked".into())));
+        (produced.map(|()| sink.solve), rendered, encoded)
+    });
+    // The stage that failed first explains best; a producer that stopped because a later
+    // stage closed its queue reports that stage's error.
+    let render_time = rendered?;
+    let (mut report, encode_time) = encoded?;
+    let solve_time = produced?;
+    report.times = StageTimes {
+        solve: solve_time,
+        render: render_time,
+        encode: encode_time,
+        wall: start.elapsed(),
+    };
+    Ok(report)
+}
+
+fn render_stage(
+    renderer: &mut FaceRenderer,
+    rx: Receiver<FrameJob>,
+    tx: SyncSender<Rendered>,
+) -> Result<Duration, AnimateError> {
+    let mut busy = Duration::ZERO;
+    for job in rx {
+        let t = Instant::now();
+        let mut image = RgbaImage::new(0, 0);
+        let landmarks = renderer.render_pose_into(&job.pose, job.view, job.style, &mut image)?;
+        busy += t.elapsed();
+        if tx.send(Rendered { job, image, landmarks }).is_err() {
+            break;
+        }
+    }
+    Ok(busy)
+}
+
+fn encode_stage(
+    outputs: &FrameOutputs,
+    rx: Receiver<Rendered>,
+    progress: Option<&indicatif::ProgressBar>,
+) -> Result<(ExportReport, Duration), AnimateError> {
+    let mut report = ExportReport::default();
+    let mut busy = Duration::ZERO;
+    let mut obj_mesh = outputs.obj_mesh.clone();
+    for r in rx {
+        let t = Instant::now();
+        if let Some(dir) = &outputs.png_dir {
+            let path = dir.join(&r.job.name);
+            render::save_png_atomic(&r.image, &path).map_err(|e| AnimateError::Write {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+            report.written.push(path);
+        }
+        if let (Some(dir), Some(mesh)) = (&outputs.obj_dir, obj_mesh.as_mut()) {
+            let path = dir.join(format!("frame_{:04}.obj", r.job.index));
+            mesh.positions.clone_from(&r.job.pose.skin);
+            face::save_obj(mesh, &path).map_err(|e| AnimateError::Write {
+                path: path.clone(),
+                message: e.to_string(),
+            })?;
+            report.written.push(path);
+        }
+        if let Some(w) = outputs.thumbnail_width {
+            report.thumbnails.push(thumbnail(&r.image, w));
+        }
+        busy += t.elapsed();
+        if outputs.keep_images {
+            report.images.push(r.image);
+        }
+        report.landmarks_px.push(r.landmarks);
+        report.status.push((r.job.muscles, r.job.rigid));
+        report.frames += 1;
+        if let Some(p) = progress {
+            p.inc(1);
+        }
+    }
+    Ok((report, busy))
+}
+
+/// Writes `text` to `path` atomically: a temporary file beside it, then a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), AnimateError> {
+    let err = |e: std::io::Error| AnimateError::Write {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    std::fs::write(&tmp, bytes).map_err(err)?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        err(e)
+    })
+}
+
+/// The `landmarks2d.json` document: image size, view and the 68 landmarks' pixel positions
+/// (`[x, y]`, origin top-left; `null` behind the camera) per frame.
+pub fn landmarks_json(width: u32, height: u32, view: View, frames: &[Vec<Option<Vec2>>]) -> String {
+    let frames: Vec<serde_json::Value> = frames
+        .iter()
+        .enumerate()
+        .map(|(i, lm)| {
+            let pts: Vec<serde_json::Value> = lm
+                .iter()
+                .map(|p| match p {
+                    Some(p) => serde_json::json!([p.x, p.y]),
+                    None => serde_json::Value::Null,
+                })
+                .collect();
+            serde_json::json!({ "frame": i, "file": format!("frame_{i:04}.png"), "landmarks": pts })
+        })
+        .collect();
+    let doc = serde_json::json!({
+        "format": "tension-landmarks2d/1",
+        "scheme": "ibug-68",
+        "width": width,
+        "height": height,
+        "view": view.name(),
+        "frames": frames,
+    });
+    serde_json::to_string_pretty(&doc).unwrap_or_default()
+}
