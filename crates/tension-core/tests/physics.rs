@@ -579,11 +579,11 @@ fn parallel_backend_matches_the_reference_on_a_net_with_more_than_16_spring_laws
         }
     }
     let at = |ix: usize, iy: usize| (iy * nx + ix) as u32;
-    for iy in 0..ny {
-        for ix in 0..nx {
+    for (iy, &row_law) in rows.iter().enumerate() {
+        for (ix, &tissue_law) in tissue.iter().enumerate() {
             let p = at(ix, iy);
             if ix + 1 < nx {
-                b.add_arc(p, at(ix + 1, iy), rows[iy]).unwrap();
+                b.add_arc(p, at(ix + 1, iy), row_law).unwrap();
             }
             if iy + 1 < ny {
                 b.add_arc(p, at(ix, iy + 1), rows[(iy + 4) % ny]).unwrap();
@@ -591,7 +591,7 @@ fn parallel_backend_matches_the_reference_on_a_net_with_more_than_16_spring_laws
             if ix + 1 < nx && iy + 1 < ny {
                 b.add_arc(p, at(ix + 1, iy + 1), rows[(iy + 2) % ny]).unwrap();
             }
-            b.add_arc(p, bone + p, tissue[ix]).unwrap();
+            b.add_arc(p, bone + p, tissue_law).unwrap();
             b.set_floor(p, bone + p, Vec3::Z).unwrap();
         }
     }

@@ -20,8 +20,8 @@ use super::{SweepInput, SweepStats, cpu};
 use crate::net::{SLICE, TensionNet};
 use crate::spring::LIMIT_GUARD;
 use glam::Vec3;
-use rayon::prelude::*;
-use std::sync::OnceLock;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::{Mutex, OnceLock};
 
 /// Slices per rayon task at most: big enough to amortise scheduling, small enough to balance two cores.
 const SLICES_PER_TASK: usize = 16;
@@ -222,20 +222,54 @@ fn sweep_on(
         other => other,
     };
     let per_task = slices_per_task(n.div_ceil(SLICE));
+    let threads = pool.map_or_else(rayon::current_num_threads, |p| p.current_num_threads());
     let task_points = SLICE * per_task;
-    let mut run = || {
-        let parts: Vec<SweepStats> = out
-            .par_chunks_mut(task_points)
+    let tasks = n.div_ceil(task_points);
+    let parts: Vec<SweepStats> = if threads <= 1 || tasks <= 1 {
+        // One thread: the calling thread does the work (no hand-over to the pool and back).
+        out.chunks_mut(task_points)
             .enumerate()
             .map(|(t, chunk)| sweep_task(net, input, chunk, t * per_task, isa))
-            .collect();
-        // Merged in task order: the same sums whatever the number of threads.
-        parts.into_iter().fold(SweepStats::default(), SweepStats::merge)
+            .collect()
+    } else {
+        // The calling thread and `threads - 1` of the pool's workers take tasks in turn from a counter:
+        // the caller starts at once instead of waiting for a worker to wake, and the work balances.
+        let chunks: Vec<Mutex<&mut [[f32; 4]]>> = out.chunks_mut(task_points).map(Mutex::new).collect();
+        let results: Vec<OnceLock<SweepStats>> = (0..tasks).map(|_| OnceLock::new()).collect();
+        let next = AtomicUsize::new(0);
+        let work = || {
+            loop {
+                let t = next.fetch_add(1, Ordering::Relaxed);
+                if t >= tasks {
+                    break;
+                }
+                let mut chunk = chunks[t].lock().unwrap_or_else(|e| e.into_inner());
+                let _ = results[t].set(sweep_task(net, input, &mut chunk, t * per_task, isa));
+            }
+        };
+        let work = &work;
+        let helpers = threads.min(tasks) - 1;
+        match pool {
+            Some(p) => p.in_place_scope(|s| {
+                for _ in 0..helpers {
+                    s.spawn(move |_| work());
+                }
+                work();
+            }),
+            None => rayon::in_place_scope(|s| {
+                for _ in 0..helpers {
+                    s.spawn(move |_| work());
+                }
+                work();
+            }),
+        }
+        results
+            .into_iter()
+            .map(|r| r.into_inner().expect("every task ran"))
+            .collect()
     };
-    match pool {
-        Some(p) => p.install(run),
-        None => run(),
-    }
+    // Merged in task order: the same sums whatever the number of threads.
+    parts.into_iter().fold(SweepStats::default(), SweepStats::merge)
 }
 
 fn sweep_task(net: &TensionNet, input: &SweepInput, out: &mut [[f32; 4]], first_slice: usize, isa: Isa) -> SweepStats {
@@ -404,6 +438,10 @@ mod avx512 {
         }
     }
 
+    /// The slices of one task; `LAW_REGS`: the laws are looked up in `laws` rather than gathered.
+    ///
+    /// # Safety
+    /// As [`sweep_task`].
     #[target_feature(enable = "avx512f,avx512vl")]
     unsafe fn task<const LAW_REGS: bool>(
         net: &TensionNet,
