@@ -91,6 +91,9 @@ pub fn label(p: &Panel) -> String {
     format!("({}) {}", p.letter.to_ascii_uppercase(), p.caption)
 }
 
+/// A posed AU set: its notation, what is drawn, and its status.
+type Posed<'a> = (&'a str, FacePose, MuscleStatus, RigidStatus);
+
 /// What [`render_fig4`] wrote.
 #[derive(Clone, Debug)]
 pub struct Fig4Output {
@@ -103,10 +106,10 @@ pub struct Fig4Output {
 }
 
 /// Poses each distinct AU set of the figure from `neutral` (in parallel, on clones), draws every
-/// panel with `renderer` into `dir`, then writes the sheet at `sheet` and `fig4_landmarks2d.json`.
+/// panel with `renderers` (one render thread each) into `dir`, then writes the sheet at `sheet` and `fig4_landmarks2d.json`.
 pub fn render_fig4(
     neutral: &Face,
-    renderer: &mut FaceRenderer,
+    renderers: &mut [FaceRenderer],
     dir: &Path,
     sheet: &Path,
     progress: Option<&indicatif::ProgressBar>,
@@ -114,7 +117,7 @@ pub fn render_fig4(
     let mut sets: Vec<&str> = PANELS.iter().map(|p| p.aus).collect();
     sets.sort();
     sets.dedup();
-    let poses: Vec<Result<(&str, FacePose, MuscleStatus, RigidStatus), AnimateError>> = sets
+    let poses: Vec<Result<Posed<'_>, AnimateError>> = sets
         .par_iter()
         .map(|&aus| {
             let mut face = neutral.clone();
@@ -127,7 +130,7 @@ pub fn render_fig4(
                 aus,
                 FacePose::capture(&face),
                 face.muscle_status().clone(),
-                face.rigid_status().clone(),
+                *face.rigid_status(),
             ))
         })
         .collect();
@@ -141,7 +144,7 @@ pub fn render_fig4(
         keep_images: true,
         ..FrameOutputs::default()
     };
-    let report = export_frames(renderer, &outputs, progress, |sink| {
+    let report = export_frames(renderers, &outputs, progress, |sink| {
         for (index, p) in PANELS.iter().enumerate() {
             let Some((_, pose, m, r)) = poses.iter().find(|(a, ..)| *a == p.aus) else {
                 continue;
@@ -153,7 +156,7 @@ pub fn render_fig4(
                 style: p.style,
                 pose: pose.clone(),
                 muscles: m.clone(),
-                rigid: r.clone(),
+                rigid: *r,
             };
             if !sink.send(job) {
                 break;
@@ -162,13 +165,13 @@ pub fn render_fig4(
         Ok(())
     })?;
     let cells: Vec<(image::RgbaImage, String)> = report.images.iter().cloned().zip(PANELS.iter().map(label)).collect();
-    let cell_width = (renderer.size().x / 2).clamp(96, 320);
+    let size = renderers.first().map(|r| r.size()).unwrap_or_default();
+    let cell_width = (size.x / 2).clamp(96, 320);
     let img = contact_sheet(&cells, SheetLayout::for_count(cells.len(), cell_width));
     render::save_png_atomic(&img, sheet).map_err(|e| AnimateError::Write {
         path: sheet.to_path_buf(),
         message: e.to_string(),
     })?;
-    let size = renderer.size();
     let mut json: serde_json::Value =
         serde_json::from_str(&landmarks_json(size.x, size.y, View::Front, &report.landmarks_px)).unwrap_or_default();
     if let Some(frames) = json.get_mut("frames").and_then(|f| f.as_array_mut()) {

@@ -1,7 +1,7 @@
-//! The frame exporter: solving, drawing and encoding overlap on three threads. The caller's
-//! thread solves and hands [`FrameJob`]s over a short queue to a render thread (which owns the
-//! [`FaceRenderer`]), which hands images to an encode thread that writes the PNGs (and OBJs)
-//! under temporary names and renames them. Results come back in frame order.
+//! The frame exporter: solving, drawing and encoding overlap on their own threads. The caller's
+//! thread solves and hands [`FrameJob`]s over short queues to one render thread per
+//! [`FaceRenderer`] (round robin), which hand images to an encode thread that puts them back in
+//! order and writes the PNGs (and OBJs) under temporary names, then renames them.
 
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
@@ -82,10 +82,11 @@ pub struct ExportReport {
     pub times: StageTimes,
 }
 
-/// Sends frames from the producer to the render thread; returns `false` once the export has
-/// stopped (a later stage failed), so the producer can stop too.
+/// Sends frames from the producer to the render threads (round robin); returns `false` once
+/// the export has stopped (a later stage failed), so the producer can stop too.
 pub struct FrameSink {
-    tx: SyncSender<FrameJob>,
+    txs: Vec<SyncSender<(usize, FrameJob)>>,
+    sent: usize,
     solve: Duration,
     last: Instant,
 }
@@ -94,43 +95,73 @@ impl FrameSink {
     /// Hands `job` on. Time since the last call (or the start) counts as solving.
     pub fn send(&mut self, job: FrameJob) -> bool {
         self.solve += self.last.elapsed();
-        let ok = self.tx.send(job).is_ok();
+        let k = self.sent % self.txs.len().max(1);
+        let ok = self.txs.get(k).is_some_and(|tx| tx.send((self.sent, job)).is_ok());
+        self.sent += 1;
         self.last = Instant::now();
         ok
     }
 }
 
 struct Rendered {
+    seq: usize,
     job: FrameJob,
     image: RgbaImage,
     landmarks: Vec<Option<Vec2>>,
 }
 
-/// Runs an export: `produce` solves frames on this thread and sends them into the sink; a
-/// render thread draws them with `renderer`; an encode thread writes them to `outputs` and
-/// advances `progress` as frames are written. The first error of any stage is returned.
+/// Runs an export: `produce` solves frames on this thread and sends them into the sink; one
+/// render thread per renderer in `renderers` draws them (round robin: several renderers keep a
+/// software rasteriser's latency from bounding the frame rate); an encode thread puts them back
+/// in order, writes them to `outputs` and advances `progress`. The first error of any stage is
+/// returned.
 pub fn export_frames(
-    renderer: &mut FaceRenderer,
+    renderers: &mut [FaceRenderer],
     outputs: &FrameOutputs,
     progress: Option<&indicatif::ProgressBar>,
     produce: impl FnOnce(&mut FrameSink) -> Result<(), AnimateError>,
 ) -> Result<ExportReport, AnimateError> {
+    if renderers.is_empty() {
+        return Err(AnimateError::Internal("export_frames needs a renderer".into()));
+    }
     let start = Instant::now();
-    let (job_tx, job_rx) = sync_channel::<FrameJob>(2);
-    let (img_tx, img_rx) = sync_channel::<Rendered>(2);
+    let (img_tx, img_rx) = sync_channel::<Rendered>(2 * renderers.len());
+    let mut txs = Vec::new();
+    let mut rxs = Vec::new();
+    for _ in 0..renderers.len() {
+        let (tx, rx) = sync_channel::<(usize, FrameJob)>(2);
+        txs.push(tx);
+        rxs.push(rx);
+    }
     let mut sink = FrameSink {
-        tx: job_tx,
+        txs,
+        sent: 0,
         solve: Duration::ZERO,
         last: Instant::now(),
     };
     let (produced, rendered, encoded) = std::thread::scope(|s| {
-        let render = s.spawn(move || render_stage(renderer, job_rx, img_tx));
+        let workers: Vec<_> = renderers
+            .iter_mut()
+            .zip(rxs)
+            .map(|(r, rx)| {
+                let tx = img_tx.clone();
+                s.spawn(move || render_stage(r, rx, tx))
+            })
+            .collect();
+        drop(img_tx);
         let encode = s.spawn(move || encode_stage(outputs, img_rx, progress));
         let produced = produce(&mut sink);
-        drop(sink.tx);
-        let rendered = render
-            .join()
-            .unwrap_or_else(|_| Err(AnimateError::Internal("render thread panicked".into())));
+        sink.txs.clear();
+        let mut rendered = Ok(Duration::ZERO);
+        for w in workers {
+            let r = w
+                .join()
+                .unwrap_or_else(|_| Err(AnimateError::Internal("render thread panicked".into())));
+            rendered = match (rendered, r) {
+                (Ok(a), Ok(b)) => Ok(a + b),
+                (Err(e), _) | (_, Err(e)) => Err(e),
+            };
+        }
         let encoded = encode
             .join()
             .unwrap_or_else(|_| Err(AnimateError::Internal("encode thread panicked".into())));
@@ -152,16 +183,24 @@ pub fn export_frames(
 
 fn render_stage(
     renderer: &mut FaceRenderer,
-    rx: Receiver<FrameJob>,
+    rx: Receiver<(usize, FrameJob)>,
     tx: SyncSender<Rendered>,
 ) -> Result<Duration, AnimateError> {
     let mut busy = Duration::ZERO;
-    for job in rx {
+    for (seq, job) in rx {
         let t = Instant::now();
         let mut image = RgbaImage::new(0, 0);
         let landmarks = renderer.render_pose_into(&job.pose, job.view, job.style, &mut image)?;
         busy += t.elapsed();
-        if tx.send(Rendered { job, image, landmarks }).is_err() {
+        if tx
+            .send(Rendered {
+                seq,
+                job,
+                image,
+                landmarks,
+            })
+            .is_err()
+        {
             break;
         }
     }
@@ -176,14 +215,22 @@ fn encode_stage(
     let mut report = ExportReport::default();
     let mut busy = Duration::ZERO;
     let mut obj_mesh = outputs.obj_mesh.clone();
-    for r in rx {
+    let mut waiting = std::collections::BTreeMap::new();
+    let mut next = 0usize;
+    let mut ordered = rx.into_iter().flat_map(|r: Rendered| {
+        waiting.insert(r.seq, r);
+        let mut ready = Vec::new();
+        while let Some(r) = waiting.remove(&next) {
+            ready.push(r);
+            next += 1;
+        }
+        ready
+    });
+    for r in ordered.by_ref() {
         let t = Instant::now();
         if let Some(dir) = &outputs.png_dir {
             let path = dir.join(&r.job.name);
-            render::save_png_atomic(&r.image, &path).map_err(|e| AnimateError::Write {
-                path: path.clone(),
-                message: e.to_string(),
-            })?;
+            save_png_fast(&r.image, &path)?;
             report.written.push(path);
         }
         if let (Some(dir), Some(mesh)) = (&outputs.obj_dir, obj_mesh.as_mut()) {
@@ -212,8 +259,37 @@ fn encode_stage(
     Ok((report, busy))
 }
 
-/// Writes `text` to `path` atomically: a temporary file beside it, then a rename.
+/// Encodes `image` as PNG with fast compression (a few times quicker than the default, files
+/// somewhat larger), in memory.
+pub fn encode_png_fast(image: &RgbaImage) -> Result<Vec<u8>, image::ImageError> {
+    use image::ImageEncoder;
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let mut bytes = Vec::with_capacity(image.as_raw().len() / 2);
+    PngEncoder::new_with_quality(&mut bytes, CompressionType::Fast, FilterType::Adaptive).write_image(
+        image.as_raw(),
+        image.width(),
+        image.height(),
+        image::ExtendedColorType::Rgba8,
+    )?;
+    Ok(bytes)
+}
+
+/// [`encode_png_fast`], then written to `path` atomically.
+pub fn save_png_fast(image: &RgbaImage, path: &Path) -> Result<(), AnimateError> {
+    let bytes = encode_png_fast(image).map_err(|e| AnimateError::Write {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    write_renamed(path, &bytes, false)
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file beside it, synced, then a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), AnimateError> {
+    write_renamed(path, bytes, true)
+}
+
+/// A temporary file beside `path`, synced to disk when `sync`, renamed over `path`.
+fn write_renamed(path: &Path, bytes: &[u8], sync: bool) -> Result<(), AnimateError> {
     let err = |e: std::io::Error| AnimateError::Write {
         path: path.to_path_buf(),
         message: e.to_string(),
@@ -223,7 +299,19 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), AnimateError> {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
-    std::fs::write(&tmp, bytes).map_err(err)?;
+    let written = (|| {
+        use std::io::Write;
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        if sync {
+            f.sync_all()?;
+        }
+        Ok(())
+    })();
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(err(e));
+    }
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         err(e)

@@ -254,6 +254,26 @@ impl FaceRenderer {
         })
     }
 
+    /// Another renderer of the same face, size and framing on its own device (for drawing
+    /// frames on several threads at once).
+    pub fn duplicate(&self) -> Result<Self, RenderError> {
+        Ok(FaceRenderer {
+            renderer: Renderer::new(self.renderer.config())?,
+            triangles: self.triangles.clone(),
+            arcs: self.arcs.clone(),
+            assets: self.assets.clone(),
+            pivot: self.pivot,
+            landmarks0: self.landmarks0,
+            show_landmarks: self.show_landmarks,
+            skin: Vec::new(),
+            eyes: Vec::new(),
+            landmarks: Vec::new(),
+            segments: Vec::new(),
+            segment_colors: Vec::new(),
+            muscle_points: Vec::new(),
+        })
+    }
+
     /// The underlying renderer (adapter name, size).
     pub fn renderer(&self) -> &Renderer {
         &self.renderer

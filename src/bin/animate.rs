@@ -65,7 +65,8 @@ struct Args {
     #[arg(long, value_name = "F", default_value_t = 24.0, value_parser = parse_fps)]
     fps: f64,
     /// Solver increments per change of muscle status (the paper's n; each increment is solved
-    /// to convergence, only the last is a frame).
+    /// to convergence, only the last is a frame). Default: 1 per animation frame, 4 for the
+    /// poses of Fig. 4 and the glTF's morph targets.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=1000))]
     increments: Option<u32>,
     /// Image size in pixels.
@@ -99,6 +100,10 @@ struct Args {
     /// Solver backend.
     #[arg(long, value_enum, default_value_t = Backend::Auto)]
     backend: Backend,
+    /// Render threads, each with its own device (a software rasteriser draws two frames at once
+    /// faster than one after the other).
+    #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=8))]
+    render_threads: u32,
     /// Vertex count of the default head.
     #[arg(long, value_name = "N", default_value_t = DEFAULT_RESOLUTION)]
     resolution: usize,
@@ -284,12 +289,20 @@ fn run(args: &Args) -> Result<()> {
     };
     let mut renderer = FaceRenderer::new(&head.face, head.assets.clone(), config)?;
     renderer.show_landmarks = args.show_landmarks;
+    let mut renderers = vec![renderer];
+    for _ in 1..args.render_threads {
+        let r = renderers[0].duplicate()?;
+        renderers.push(r);
+    }
+    // Fig. 4 and the glTF's targets pose from neutral in one go (4 increments unless told);
+    // an animation's frames are already small steps (1 increment per frame unless told).
     let neutral = head.face.clone();
+    head.face.set_increments(args.increments.unwrap_or(1));
     if !args.quiet {
         eprintln!(
             "head: {} vertices; drawing on {}",
             head.face.vertex_count(),
-            renderer.renderer().adapter_summary()
+            renderers[0].renderer().adapter_summary()
         );
     }
 
@@ -298,7 +311,7 @@ fn run(args: &Args) -> Result<()> {
         None => {
             let sheet = args.sheet.clone().unwrap_or_else(|| args.out.join("fig4.png"));
             let pb = bar(fig4::PANELS.len(), "fig. 4", args.quiet);
-            let out = fig4::render_fig4(&neutral, &mut renderer, &args.out, &sheet, Some(&pb))?;
+            let out = fig4::render_fig4(&neutral, &mut renderers, &args.out, &sheet, Some(&pb))?;
             pb.finish_and_clear();
             for (p, panel) in out.panels.iter().zip(fig4::PANELS.iter()) {
                 wrote.push(format!("{}  ({})", p.display(), fig4::label(panel)));
@@ -320,7 +333,7 @@ fn run(args: &Args) -> Result<()> {
             let pb = bar(plan.len(), "frames", args.quiet);
             let (view, style) = (args.view, args.style);
             let face = &mut head.face;
-            let report = export_frames(&mut renderer, &outputs, Some(&pb), |sink| {
+            let report = export_frames(&mut renderers, &outputs, Some(&pb), |sink| {
                 solve_plan(face, plan, &table, view, style, sink)
             })?;
             pb.finish_and_clear();
@@ -397,7 +410,7 @@ fn run(args: &Args) -> Result<()> {
             weights: plan.intensities.iter().map(|i| target_weights(&targets, i)).collect(),
         });
         let colors = head.assets.colors.clone();
-        let extra: Vec<(&str, &Mesh, Option<&[[f32; 3]]>)> = head
+        let extra: Vec<tension::face::export::gltf::ExtraMesh> = head
             .eyes
             .iter()
             .map(|(n, m, c)| (n.as_str(), m, Some(c.as_slice())))

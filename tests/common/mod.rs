@@ -117,8 +117,11 @@ pub fn mean_diff(a: &RgbImage, b: &RgbImage, r: Box2) -> f64 {
     if n == 0 { 0.0 } else { sum / n as f64 }
 }
 
+/// A frame's file name and its 68 landmarks' pixel positions.
+pub type Frame2d = (String, Vec<[f32; 2]>);
+
 /// The landmarks of each frame of a `landmarks2d.json`-style file, with each frame's `file`.
-pub fn read_landmarks(path: &Path) -> (u32, u32, Vec<(String, Vec<[f32; 2]>)>) {
+pub fn read_landmarks(path: &Path) -> (u32, u32, Vec<Frame2d>) {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let w = v["width"].as_u64().unwrap() as u32;
