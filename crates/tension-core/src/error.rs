@@ -113,4 +113,53 @@ pub enum SolveError {
     /// An input was rejected before solving.
     #[error(transparent)]
     Input(#[from] NetError),
+    /// The GPU backend could not run (no adapter, a device error, a net too large for it).
+    #[error(transparent)]
+    Gpu(#[from] GpuError),
+}
+
+/// An error of the GPU backend ([`crate::Backend::Gpu`]).
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum GpuError {
+    /// No wgpu adapter, hardware or software (lavapipe), was found.
+    #[error("no GPU adapter found (tried {tried})")]
+    NoAdapter {
+        /// What was tried and why each failed.
+        tried: String,
+    },
+    /// The adapter refused a device.
+    #[error("GPU adapter {adapter} refused a device: {reason}")]
+    RequestDevice {
+        /// The adapter's name.
+        adapter: String,
+        /// wgpu's message.
+        reason: String,
+    },
+    /// tension-core was built without its `gpu` feature.
+    #[error("tension-core was built without the `gpu` feature")]
+    NotBuilt,
+    /// The net has more spring laws than the GPU path holds.
+    #[error("the net has {laws} spring laws; the GPU path holds at most {max}")]
+    TooManyLaws {
+        /// Laws of the net (with the null law).
+        laws: usize,
+        /// The most the GPU path holds.
+        max: usize,
+    },
+    /// A buffer of the net exceeds the device's limits.
+    #[error("the net's {what} need {bytes} bytes; the device binds at most {limit}")]
+    BufferTooLarge {
+        /// Which buffer.
+        what: &'static str,
+        /// Its size.
+        bytes: u64,
+        /// The device's limit.
+        limit: u64,
+    },
+    /// wgpu reported an error (validation, out of memory, a lost device, a failed readback).
+    #[error("GPU device error: {reason}")]
+    Device {
+        /// wgpu's message.
+        reason: String,
+    },
 }

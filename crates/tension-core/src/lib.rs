@@ -42,10 +42,12 @@ pub mod solver;
 pub mod spring;
 pub mod synthetic;
 
-pub use error::{NetError, SolveError};
+pub use error::{GpuError, NetError, SolveError};
 pub use increments::{Increment, IncrementPolicy, Increments, StatusChange};
 pub use muscle::{Fiber, Muscle, MuscleId, MuscleKind};
 pub use net::{FloorRecord, LawId, NO_FLOOR, NetBuilder, PointKind, SLICE, TensionNet};
 pub use rigid::{BodyId, Hinge, RigidBody};
-pub use solver::{Acceleration, Backend, ReflectionMode, SolveReport, Solver, SolverConfig, SweepStats};
+#[cfg(feature = "gpu")]
+pub use solver::gpu::GpuSolver;
+pub use solver::{Acceleration, Backend, BackendChoice, ReflectionMode, SolveReport, Solver, SolverConfig, SweepStats};
 pub use spring::{ArcForce, SpringLaw};

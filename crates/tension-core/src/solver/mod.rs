@@ -5,12 +5,15 @@
 //! relative to the mean arc length, or an iteration cap is hit (reported as not converged). The
 //! sweep itself is in [`cpu`] (the readable reference) and [`parallel`] (threads, SIMD-friendly loop),
 //! which compute the same sweep on the same layout; [`wave`] is the paper's one-pass reflection wave.
+//! `gpu` (feature `gpu`) runs the same sweep in WGSL compute shaders, chosen by [`Backend::Gpu`].
 
 pub mod cpu;
+#[cfg(feature = "gpu")]
+pub mod gpu;
 pub mod parallel;
 pub mod wave;
 
-use crate::error::{NetError, SolveError};
+use crate::error::{GpuError, NetError, SolveError};
 use crate::muscle::{MuscleKind, fiber_pull};
 use crate::net::{FloorRecord, NO_BODY, NO_FLOOR, TensionNet};
 use glam::Vec3;
@@ -26,6 +29,37 @@ pub enum Backend {
     Reference,
     /// Multithreaded (rayon) sweep over 16-point slices, vectorised where the CPU allows.
     Parallel,
+    /// WGSL compute shaders via wgpu ([`gpu`], feature `gpu`): the same sweep, within a stated
+    /// tolerance of the reference. Without an adapter (or the feature) a solve is a [`GpuError`].
+    Gpu,
+}
+
+/// Which backend a user asked for; [`BackendChoice::resolve`] turns it into a [`Backend`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BackendChoice {
+    /// The GPU if there is an adapter, else the parallel CPU sweep (with a notice saying why).
+    #[default]
+    Auto,
+    /// The parallel CPU sweep.
+    Cpu,
+    /// The GPU; no adapter is an error.
+    Gpu,
+}
+
+impl BackendChoice {
+    /// The backend to use, plus a one-line notice when `Auto` falls back to the CPU.
+    pub fn resolve(self) -> Result<(Backend, Option<String>), GpuError> {
+        #[cfg(feature = "gpu")]
+        let probe = gpu::probe();
+        #[cfg(not(feature = "gpu"))]
+        let probe: Result<String, GpuError> = Err(GpuError::NotBuilt);
+        match (self, probe) {
+            (BackendChoice::Cpu, _) => Ok((Backend::Parallel, None)),
+            (BackendChoice::Gpu, probe) => probe.map(|_| (Backend::Gpu, None)),
+            (BackendChoice::Auto, Ok(_)) => Ok((Backend::Gpu, None)),
+            (BackendChoice::Auto, Err(e)) => Ok((Backend::Parallel, Some(format!("using the CPU solver: {e}")))),
+        }
+    }
 }
 
 /// How successive sweeps are combined.
@@ -200,6 +234,8 @@ pub struct Solver {
     applied: Vec<(u32, Vec3)>,
     forced: Vec<u32>,
     pool: Option<std::sync::Arc<rayon::ThreadPool>>,
+    #[cfg(feature = "gpu")]
+    gpu: gpu::GpuSlot,
 }
 
 impl Solver {
@@ -223,6 +259,8 @@ impl Solver {
             net,
             config,
             pool: None,
+            #[cfg(feature = "gpu")]
+            gpu: Default::default(),
         };
         s.apply_rigid_bodies();
         s
@@ -449,7 +487,8 @@ impl Solver {
         };
         let stats = match self.config.backend {
             Backend::Reference => cpu::sweep(&self.net, &input, &mut self.out),
-            Backend::Parallel => parallel::sweep(&self.net, &input, &mut self.out, self.pool.as_deref()),
+            // A diagnostic: the GPU path computes the same residual, so the CPU twin answers.
+            Backend::Parallel | Backend::Gpu => parallel::sweep(&self.net, &input, &mut self.out, self.pool.as_deref()),
         };
         stats.residual_max / self.net.mean_rest_len
     }
@@ -457,6 +496,12 @@ impl Solver {
     /// One relaxation sweep with Chebyshev weight `omega` (1 for none). On a non-finite result the
     /// state is left as it was.
     pub fn sweep_with(&mut self, omega: f32, sweep_no: u32) -> Result<SweepStats, SolveError> {
+        if self.config.backend == Backend::Gpu {
+            #[cfg(feature = "gpu")]
+            return gpu::sweep_with(self, omega, sweep_no);
+            #[cfg(not(feature = "gpu"))]
+            return Err(GpuError::NotBuilt.into());
+        }
         self.update_external_forces();
         if let Some(p) = self
             .forced
@@ -480,7 +525,7 @@ impl Solver {
         };
         let stats = match self.config.backend {
             Backend::Reference => cpu::sweep(&self.net, &input, &mut self.out),
-            Backend::Parallel => parallel::sweep(&self.net, &input, &mut self.out, self.pool.as_deref()),
+            Backend::Parallel | Backend::Gpu => parallel::sweep(&self.net, &input, &mut self.out, self.pool.as_deref()),
         };
         if let Some(point) = stats.non_finite {
             return Err(SolveError::NonFinite {
@@ -511,6 +556,12 @@ impl Solver {
     pub fn solve_for(&mut self, max_sweeps: u32) -> Result<SolveReport, SolveError> {
         if self.config.mode == ReflectionMode::OnePassWave {
             return wave::one_pass(self);
+        }
+        if self.config.backend == Backend::Gpu {
+            #[cfg(feature = "gpu")]
+            return gpu::solve_for(self, max_sweeps);
+            #[cfg(not(feature = "gpu"))]
+            return Err(GpuError::NotBuilt.into());
         }
         let tol_cm = self.config.tolerance * self.net.mean_rest_len;
         let (mut rho, delay) = match self.config.acceleration {

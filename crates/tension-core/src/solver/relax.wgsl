@@ -1,0 +1,138 @@
+// relax.wgsl: one relaxation sweep of force reflection, the twin of solver/cpu.rs (gather + advance)
+// on the same sliced-CSR (SELL-16) rows: every free point gathers its arcs' forces and spring constants,
+// moves by dl = F / K (Chebyshev-weighted, stretch-guarded, projected onto its bone floor) and its
+// workgroup reduces the residuals (max, sum of squares), the largest move and the first non-finite point.
+// One thread a point; the 16 lanes of a slice read each column with unit stride.
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> x: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> prev: array<vec4<f32>>;
+@group(0) @binding(3) var<storage, read_write> out: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read> ext: array<vec4<f32>>;
+// rows[0 ..= slice_count]: first slot of each slice; rows[slice_count + 1 + i]: degree of point i,
+// with FIXED_BIT set for bone points.
+@group(0) @binding(5) var<storage, read> rows: array<u32>;
+@group(0) @binding(6) var<storage, read> slots: array<SlotRecord>;
+@group(0) @binding(7) var<storage, read> floors: array<FloorRecord>;
+@group(0) @binding(8) var<uniform> laws: Laws;
+@group(0) @binding(9) var<storage, read_write> reduce: Reduce;
+
+const WG: u32 = 256u;
+var<workgroup> wg_halted: u32;
+var<workgroup> wg_res_max: array<f32, WG>;
+var<workgroup> wg_res_sq: array<f32, WG>;
+var<workgroup> wg_move: array<f32, WG>;
+var<workgroup> wg_bad: array<u32, WG>;
+
+// SpringLaw::eval: tension and tangent stiffness at length `len` for rest length `rest`.
+fn eval_law(law: SpringLaw, len: f32, rest: f32) -> vec2<f32> {
+    let e = len - rest;
+    if e >= 0.0 {
+        let e_max = law.limit_stretch - 1.0;
+        let ratio = min(e / (rest * e_max), 1.0 - LIMIT_GUARD);
+        let soft = 1.0 / (1.0 - ratio);
+        return vec2<f32>(law.stiffness * e * soft, law.stiffness * soft * soft);
+    }
+    let k = law.stiffness * law.compression;
+    return vec2<f32>(k * e, k);
+}
+
+// solver::project_floor: flesh flows over bone, not through it.
+fn project_floor(p: vec3<f32>, floor: FloorRecord) -> vec3<f32> {
+    if floor.anchor == NO_FLOOR {
+        return p;
+    }
+    let n = floor.normal;
+    let depth = dot3(p - x[floor.anchor].xyz, n);
+    if depth < 0.0 {
+        return p - n * depth;
+    }
+    return p;
+}
+
+@compute @workgroup_size(256)
+fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
+        @builtin(workgroup_id) wid: vec3<u32>) {
+    if lid == 0u {
+        wg_halted = reduce.control.halted;
+    }
+    if workgroupUniformLoad(&wg_halted) != 0u {
+        return;
+    }
+    let i = gid.x;
+    var res = 0.0;
+    var moved = 0.0;
+    var bad = NONE;
+    if i < params.point_count {
+        let xi = x[i].xyz;
+        let row_info = rows[params.slice_count + 1u + i];
+        if (row_info & FIXED_BIT) != 0u {
+            out[i] = x[i];
+        } else {
+            // cpu::gather
+            let degree = row_info & ~FIXED_BIT;
+            let base = rows[i / 16u] + i % 16u;
+            var force = ext[i].xyz;
+            var k_sum = 0.0;
+            var min_slack = BIG;
+            for (var c = 0u; c < degree; c++) {
+                let s = slots[base + c * 16u];
+                let law = laws.laws[s.law];
+                let d = x[s.neighbour].xyz - xi;
+                let len = length3(d);
+                let arc = eval_law(law, len, s.rest_len);
+                if len > 0.0 {
+                    // The arc hands on its tension along its own direction only.
+                    force = force + d * (arc.x / len);
+                }
+                k_sum = k_sum + arc.y;
+                let slack = s.rest_len * law.limit_stretch - len;
+                if slack > 0.0 {
+                    min_slack = min(min_slack, slack);
+                }
+            }
+            // cpu::advance
+            var dl = vec3<f32>(0.0);
+            if k_sum > 0.0 {
+                dl = force / k_sum;
+            }
+            let fl = floors[i];
+            let plain = project_floor(xi + dl, fl) - xi;
+            let p = prev[i].xyz;
+            let target_pos = (xi + dl * params.gamma - p) * params.omega + p;
+            var mv = target_pos - xi;
+            // Stretch guard: both ends may move, so each may take at most half of the smallest slack.
+            let guard = 0.5 * min_slack;
+            let mv_len = length3(mv);
+            if mv_len > guard {
+                mv = mv * (guard / mv_len);
+            }
+            let new_pos = project_floor(xi + mv, fl);
+            res = length3(plain);
+            out[i] = vec4<f32>(new_pos, 0.0);
+            // SweepStats::record
+            if not_finite3(new_pos) || not_finite(res) {
+                bad = i;
+                res = 0.0;
+            } else {
+                moved = length3(new_pos - xi);
+            }
+        }
+    }
+    wg_res_max[lid] = res;
+    wg_res_sq[lid] = res * res;
+    wg_move[lid] = moved;
+    wg_bad[lid] = bad;
+    for (var width = WG / 2u; width > 0u; width = width / 2u) {
+        workgroupBarrier();
+        if lid < width {
+            wg_res_max[lid] = max(wg_res_max[lid], wg_res_max[lid + width]);
+            wg_res_sq[lid] = wg_res_sq[lid] + wg_res_sq[lid + width];
+            wg_move[lid] = max(wg_move[lid], wg_move[lid + width]);
+            wg_bad[lid] = min(wg_bad[lid], wg_bad[lid + width]);
+        }
+    }
+    if lid == 0u {
+        reduce.partials[wid.x] = SweepRecord(wg_res_max[0], wg_res_sq[0], wg_move[0], wg_bad[0]);
+    }
+}
