@@ -183,6 +183,24 @@ pub struct FaceRenderer {
     segments: Vec<[Vec3; 2]>,
     segment_colors: Vec<[f32; 3]>,
     muscle_points: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    visible_arcs: Vec<[u32; 2]>,
+}
+
+/// The skin arcs that are edges of the mesh (the bending and tissue arcs left out), so the
+/// arc-lines view reads as the net over the surface.
+fn mesh_edge_arcs(face: &Face) -> Vec<[u32; 2]> {
+    let mut edges = std::collections::HashSet::new();
+    for t in face.triangles() {
+        for k in 0..3 {
+            let (a, b) = (t[k], t[(k + 1) % 3]);
+            edges.insert((a.min(b), a.max(b)));
+        }
+    }
+    face.skin_arcs()
+        .into_iter()
+        .filter(|&[a, b]| edges.contains(&(a.min(b), a.max(b))))
+        .collect()
 }
 
 /// The colour of a muscle fibre at `activation`: dark red relaxed to yellow fully contracted.
@@ -212,10 +230,16 @@ pub fn face_framing(landmarks: &[Vec3; 68], view: View) -> Bounds {
     let half_w = 0.5 * (hi.x - lo.x);
     let half_d = 0.5 * (hi.z - lo.z) * 1.15;
     let centre = Vec3::new(0.5 * (lo.x + hi.x), 0.5 * (top + bottom), 0.5 * (lo.z + hi.z));
+    if view == View::Chin {
+        // From below, the brows recede behind the nose and cheeks: aim higher and step back.
+        let c = centre + Vec3::Y * (0.25 * half_h);
+        return Bounds::new(c, 1.1 * half_h.max(half_w));
+    }
     let radius = match view {
         View::Front | View::Chin => half_h.max(half_w),
-        View::ThreeQuarter => half_h.max(half_w).max(half_d),
-        View::Profile => half_h.max(half_d),
+        // Turned views see the near cheek closer than the centre: step back a little.
+        View::ThreeQuarter => 1.15 * half_h.max(half_w).max(half_d),
+        View::Profile => 1.15 * half_h.max(half_d),
     };
     Bounds::new(centre, radius)
 }
@@ -240,7 +264,7 @@ impl FaceRenderer {
         Ok(FaceRenderer {
             renderer,
             triangles: face.triangles().to_vec(),
-            arcs: face.skin_arcs(),
+            arcs: mesh_edge_arcs(face),
             assets,
             pivot,
             landmarks0: landmarks,
@@ -251,6 +275,8 @@ impl FaceRenderer {
             segments: Vec::new(),
             segment_colors: Vec::new(),
             muscle_points: Vec::new(),
+            normals: Vec::new(),
+            visible_arcs: Vec::new(),
         })
     }
 
@@ -271,6 +297,8 @@ impl FaceRenderer {
             segments: Vec::new(),
             segment_colors: Vec::new(),
             muscle_points: Vec::new(),
+            normals: Vec::new(),
+            visible_arcs: Vec::new(),
         })
     }
 
@@ -367,8 +395,24 @@ impl FaceRenderer {
             scene = scene.with_mesh(m);
             start += n;
         }
+        let camera = self.camera(view);
         if style == FaceStyle::Arcs {
-            scene = scene.with_lines(LineInput::indexed(&self.skin, &self.arcs, Layer::Arcs));
+            // The vector display shows the near side of the net: arcs with an end facing the camera.
+            self.normals.resize(self.skin.len(), Vec3::ZERO);
+            face::compute_normals(&self.skin, &self.triangles, &mut self.normals);
+            let (skin, normals) = (&self.skin, &self.normals);
+            let faces = |i: u32| {
+                let p = skin[i as usize];
+                normals[i as usize].dot(camera.eye - p) > 0.0
+            };
+            self.visible_arcs.clear();
+            self.visible_arcs
+                .extend(self.arcs.iter().copied().filter(|&[a, b]| faces(a) || faces(b)));
+        }
+        if style == FaceStyle::Arcs {
+            scene = scene.with_lines(
+                LineInput::indexed(&self.skin, &self.visible_arcs, Layer::Arcs).with_color([0.55, 0.85, 0.6]),
+            );
         }
         if style == FaceStyle::Muscles && !self.segments.is_empty() {
             scene = scene
@@ -382,7 +426,6 @@ impl FaceRenderer {
         if self.show_landmarks {
             scene = scene.with_points(PointInput::new(&self.landmarks, Layer::Landmarks));
         }
-        let camera = self.camera(view);
         self.renderer
             .render_into(&scene, &camera, style.render_style(), image)?;
         let size = self.renderer.size();
