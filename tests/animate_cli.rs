@@ -327,3 +327,52 @@ fn help_lists_the_options() {
         assert!(help.contains(flag), "--help lacks {flag}");
     }
 }
+
+#[test]
+fn an_imported_head_animates_from_obj_with_landmarks_json() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = scratch("imported");
+    let head = tension::face::generate_head(&tension::face::HeadParams::default(), 1500).unwrap();
+    let mesh = dir.join("head.obj");
+    tension::face::save_obj(&head.mesh, &mesh).unwrap();
+    let lm = dir.join("head.landmarks.json");
+    std::fs::write(
+        &lm,
+        serde_json::json!({ "landmarks68": head.landmarks.0.to_vec() }).to_string(),
+    )
+    .unwrap();
+    let (m, l) = (mesh.to_str().unwrap(), lm.to_str().unwrap());
+    let out = animate(
+        &dir,
+        &[
+            "--face",
+            m,
+            "--landmarks",
+            l,
+            "--aus",
+            "4E",
+            "--frames",
+            "2",
+            "--size",
+            "64x64",
+            "--out",
+            "f",
+            "--style",
+            "arcs",
+            "-q",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    assert_eq!(read_landmarks(&dir.join("f/landmarks2d.json")).2.len(), 2);
+    // Without landmarks an OBJ cannot be rigged: a message, and nothing written.
+    let out = animate(&dir, &["--face", m, "--aus", "4E", "--out", "g"]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("--landmarks"),
+        "{}",
+        text(&out)
+    );
+    assert!(!dir.join("g").exists());
+}
