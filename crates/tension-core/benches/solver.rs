@@ -25,7 +25,11 @@ fn sizes() -> Vec<usize> {
 }
 
 fn label(points: usize) -> String {
-    if points >= 1_000_000 { format!("{}M", points / 1_000_000) } else { format!("{}k", points / 1000) }
+    if points >= 1_000_000 {
+        format!("{}M", points / 1_000_000)
+    } else {
+        format!("{}k", points / 1000)
+    }
 }
 
 fn bench_sheet(points: usize) -> Sheet {
@@ -47,11 +51,21 @@ fn load(sh: &Sheet) -> Vec<(u32, Vec3)> {
 }
 
 fn arc_updates(net: &TensionNet) -> u64 {
-    net.degree().iter().zip(net.kinds()).filter(|(_, k)| k.is_free()).map(|(d, _)| *d as u64).sum()
+    net.degree()
+        .iter()
+        .zip(net.kinds())
+        .filter(|(_, k)| k.is_free())
+        .map(|(d, _)| *d as u64)
+        .sum()
 }
 
 fn pool(threads: usize) -> Arc<rayon::ThreadPool> {
-    Arc::new(rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool"))
+    Arc::new(
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .expect("thread pool"),
+    )
 }
 
 fn sweeps(c: &mut Criterion) {
@@ -71,10 +85,20 @@ fn sweeps(c: &mut Criterion) {
             solver.memory_bytes() as f64 / sh.net.point_count() as f64
         );
         group.throughput(Throughput::Elements(updates));
-        let variants: [(&str, Backend, usize); 3] =
-            [("reference-1t", Backend::Reference, 1), ("parallel-1t", Backend::Parallel, 1), ("parallel-2t", Backend::Parallel, 2)];
+        let variants: [(&str, Backend, usize); 3] = [
+            ("reference-1t", Backend::Reference, 1),
+            ("parallel-1t", Backend::Parallel, 1),
+            ("parallel-2t", Backend::Parallel, 2),
+        ];
         for (name, backend, threads) in variants {
-            let mut s = Solver::new(sh.net.clone(), SolverConfig { backend, ..SolverConfig::plain() }).with_thread_pool(pool(threads));
+            let mut s = Solver::new(
+                sh.net.clone(),
+                SolverConfig {
+                    backend,
+                    ..SolverConfig::plain()
+                },
+            )
+            .with_thread_pool(pool(threads));
             for (p, f) in load(&sh) {
                 s.set_external_force(p, f).expect("finite force");
             }
@@ -138,7 +162,13 @@ impl Liu2013 {
         let m = free.len();
         let lap = SparseColMat::<usize, f64>::try_new_from_triplets(m, m, &trip).expect("laplacian");
         let llt = lap.sp_cholesky(Side::Lower).expect("SPD laplacian");
-        Self { free, index_of, arcs, fixed_rhs, llt }
+        Self {
+            free,
+            index_of,
+            arcs,
+            fixed_rhs,
+            llt,
+        }
     }
 
     /// One local/global iteration on `x` (all points, f32 records as the solver keeps them).
@@ -188,22 +218,43 @@ fn converge(c: &mut Criterion) {
         let sh = bench_sheet(points);
         let forces = load(&sh);
         let make = || {
-            let mut s = Solver::new(sh.net.clone(), SolverConfig { backend: Backend::Parallel, tolerance: TARGET_RESIDUAL, ..SolverConfig::default() })
-                .with_thread_pool(pool(2));
+            let mut s = Solver::new(
+                sh.net.clone(),
+                SolverConfig {
+                    backend: Backend::Parallel,
+                    tolerance: TARGET_RESIDUAL,
+                    ..SolverConfig::default()
+                },
+            )
+            .with_thread_pool(pool(2));
             for &(p, f) in &forces {
                 s.set_external_force(p, f).expect("finite force");
             }
             s
         };
         let probe = make().solve().expect("solve");
-        eprintln!("tension {}: {} sweeps to residual {:.2e} (converged: {})", label(points), probe.sweeps, probe.residual, probe.converged);
+        eprintln!(
+            "tension {}: {} sweeps to residual {:.2e} (converged: {})",
+            label(points),
+            probe.sweeps,
+            probe.residual,
+            probe.converged
+        );
         group.bench_function(BenchmarkId::new("tension-parallel-2t", label(points)), |b| {
-            b.iter_batched(make, |mut s| black_box(s.solve().expect("solve")), BatchSize::LargeInput)
+            b.iter_batched(
+                make,
+                |mut s| black_box(s.solve().expect("solve")),
+                BatchSize::LargeInput,
+            )
         });
 
         let t0 = std::time::Instant::now();
         let liu = Liu2013::new(&sh.net);
-        eprintln!("liu2013 {}: factorisation {:.3} s", label(points), t0.elapsed().as_secs_f64());
+        eprintln!(
+            "liu2013 {}: factorisation {:.3} s",
+            label(points),
+            t0.elapsed().as_secs_f64()
+        );
         let liu_run = |checker: &mut Solver| {
             let mut x = checker.positions().to_vec();
             let mut iters = 0;
@@ -219,7 +270,12 @@ fn converge(c: &mut Criterion) {
         };
         let mut checker = make();
         let iters = liu_run(&mut checker);
-        eprintln!("liu2013 {}: {} local/global iterations to residual {:.2e}", label(points), iters, checker.residual());
+        eprintln!(
+            "liu2013 {}: {} local/global iterations to residual {:.2e}",
+            label(points),
+            iters,
+            checker.residual()
+        );
         group.bench_function(BenchmarkId::new("liu2013-faer-prefactored", label(points)), |b| {
             b.iter_batched(make, |mut s| black_box(liu_run(&mut s)), BatchSize::LargeInput)
         });

@@ -10,7 +10,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sh = sheet(&SheetSpec::new(60, 40))?;
     let muscle = sh.muscle.ok_or("the sheet has no muscle")?;
     let (cx, cy) = (sh.nx / 2, sh.ny / 2);
-    let probes = [("head", sh.skin(cx, cy)), ("1 cm out", sh.skin(cx - 5, cy)), ("2 cm out", sh.skin(cx - 10, cy))];
+    let probes = [
+        ("head", sh.skin(cx, cy)),
+        ("1 cm out", sh.skin(cx - 5, cy)),
+        ("2 cm out", sh.skin(cx - 10, cy)),
+    ];
     let rest = sh.net.rest_positions().to_vec();
     println!(
         "net: {} points, {} arcs; contracting muscle {muscle} from 0 to 1 in 8 increments",
