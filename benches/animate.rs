@@ -1,7 +1,8 @@
 //! Frames per second of `animate`-style exports at 512x512 on the default head (about 7k
 //! vertices): each stage alone (solve a warm-started ramp frame, render on whatever adapter wgpu
 //! finds, lavapipe here; PNG encode) and the three-thread pipeline that overlaps them, writing
-//! PNG files. Throughput is in frames (elements) per second.
+//! PNG files (96-frame ramps, so the pipeline runs at its steady rate). Throughput is in frames
+//! (elements) per second.
 //!
 //! `cargo bench -p tension --bench animate`
 
@@ -14,7 +15,7 @@ use tension::pipeline::{FrameOutputs, encode_png_fast, export_frames};
 use tension::render::{RenderConfig, RenderError};
 use tension::{FaceAssets, FacePose, FaceRenderer, FaceStyle, View};
 
-const FRAMES: usize = 24;
+const FRAMES: usize = 96;
 
 fn bench(c: &mut Criterion) {
     let (head, face) = default_face(tension::animation::DEFAULT_RESOLUTION).expect("default face");
@@ -123,6 +124,18 @@ fn bench(c: &mut Criterion) {
             })
             .unwrap();
             assert_eq!(report.frames, FRAMES);
+            black_box(report.times)
+        })
+    });
+    let second_plain = plain.duplicate().unwrap();
+    let mut pair = [plain, second_plain];
+    g.bench_function("pipeline_solve_render_encode_no_msaa", |b| {
+        b.iter(|| {
+            let mut f = face.clone();
+            let report = export_frames(&mut pair, &outputs, None, |sink| {
+                solve_plan(&mut f, &plan, &table, View::Front, FaceStyle::Shaded, sink)
+            })
+            .unwrap();
             black_box(report.times)
         })
     });

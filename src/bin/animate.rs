@@ -78,6 +78,10 @@ struct Args {
     /// How the frames are drawn.
     #[arg(long, value_enum, default_value_t = FaceStyle::Shaded)]
     style: FaceStyle,
+    /// 4x multisampling (smooth edges; about three times slower on a software rasteriser).
+    /// Default: on for Fig. 4, off for animation frames (30+ frames/s on two cores).
+    #[arg(long, value_enum, value_name = "on|off")]
+    msaa: Option<Switch>,
     /// Draw the 68 landmarks on the frames.
     #[arg(long)]
     show_landmarks: bool,
@@ -110,6 +114,15 @@ struct Args {
     /// Print nothing but errors.
     #[arg(long, short)]
     quiet: bool,
+}
+
+/// On or off.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum Switch {
+    /// On.
+    On,
+    /// Off.
+    Off,
 }
 
 /// An image size.
@@ -285,7 +298,7 @@ fn run(args: &Args) -> Result<()> {
     let config = RenderConfig {
         width: args.size.width,
         height: args.size.height,
-        msaa: true,
+        msaa: args.msaa.map_or(!animating, |m| m == Switch::On),
     };
     let mut renderer = FaceRenderer::new(&head.face, head.assets.clone(), config)?;
     renderer.show_landmarks = args.show_landmarks;
