@@ -290,11 +290,6 @@ fn bad_input_exits_non_zero_with_a_message_and_writes_nothing() {
     fails("missing-mesh", &["--face", "nope.obj", "--aus", "12"], "nope.obj");
     fails("zero-size", &["--size", "0x0"], "0x0");
     fails("bad-size", &["--size", "big"], "big");
-    fails(
-        "gpu-backend",
-        &["--backend", "gpu", "--aus", "12"],
-        "GPU solver is not in this build",
-    );
     fails("obj-without-animation", &["--obj-dir", "objs"], "--aus");
     fails("bad-gltf-name", &["--aus", "12", "--gltf", "face.fbx"], ".glb");
 }
@@ -375,4 +370,41 @@ fn an_imported_head_animates_from_obj_with_landmarks_json() {
         text(&out)
     );
     assert!(!dir.join("g").exists());
+}
+
+#[test]
+fn the_gpu_solver_backend_agrees_with_the_cpu() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = scratch("backends");
+    let mut frames = Vec::new();
+    for backend in ["cpu", "gpu"] {
+        let out = animate(
+            &dir,
+            &[
+                "--backend",
+                backend,
+                "--aus",
+                "12E",
+                "--frames",
+                "2",
+                "--size",
+                "64x64",
+                "--resolution",
+                "1500",
+                "--out",
+                backend,
+                "-q",
+            ],
+        );
+        assert!(out.status.success(), "{}", text(&out));
+        frames.push(read_landmarks(&dir.join(backend).join("landmarks2d.json")).2);
+    }
+    for (c, g) in frames[0][1].1.iter().zip(&frames[1][1].1) {
+        assert!(
+            (c[0] - g[0]).abs() < 0.5 && (c[1] - g[1]).abs() < 0.5,
+            "cpu {c:?} vs gpu {g:?}"
+        );
+    }
 }

@@ -14,7 +14,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Parser, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use tension::animation::{DEFAULT_RESOLUTION, FramePlan, default_face, load_timeline, parse_aus, solve_plan};
+use tension::animation::{DEFAULT_RESOLUTION, FramePlan, load_timeline, parse_aus, solve_plan};
 use tension::bake::{bake_pose_count, bake_targets, target_weights};
 use tension::face::export::gltf::{GltfScene, MorphTarget, WeightsAnimation, save as save_gltf};
 use tension::face::rig::{MuscleLayout, RigConfig, RigInput};
@@ -28,12 +28,53 @@ use tension::{FaceAssets, FaceRenderer, FaceStyle, View, fig4};
 /// Which solver runs the tension net.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 enum Backend {
-    /// The GPU solver where the build has one, else the CPU (this build: the CPU, with a notice).
+    /// The GPU solver on a hardware adapter, else the parallel CPU solver (with a one-line notice).
     Auto,
-    /// The CPU solver (parallel).
+    /// The parallel CPU solver.
     Cpu,
-    /// The GPU solver (not in this build: exits with an error).
+    /// The GPU solver (WGSL compute); no adapter, or a build without it, is an error.
     Gpu,
+}
+
+/// The solver backend for `choice`, with the notice to print when `auto` settles for the CPU.
+/// `auto` passes over software adapters (lavapipe, SwiftShader): the parallel CPU solver is
+/// faster than a software rasteriser's compute.
+fn solver_backend(choice: Backend) -> Result<(tension::core::Backend, Option<String>)> {
+    use tension::core::{Backend as B, BackendChoice};
+    match choice {
+        Backend::Cpu => Ok((B::Parallel, None)),
+        Backend::Gpu => BackendChoice::Gpu
+            .resolve()
+            .map(|(b, _)| (b, None))
+            .map_err(|e| anyhow::anyhow!("--backend gpu: the GPU solver cannot run here: {e}")),
+        Backend::Auto => {
+            let (b, notice) = BackendChoice::Auto.resolve().unwrap_or((B::Parallel, None));
+            if b != B::Gpu {
+                return Ok((B::Parallel, notice.or_else(|| Some("using the CPU solver".into()))));
+            }
+            let probe = BackendChoice::Gpu.resolve().map(|_| ()).ok();
+            let software = tension::render::Renderer::new(RenderConfig {
+                width: 1,
+                height: 1,
+                msaa: false,
+            })
+            .map(|r| {
+                let s = r.adapter_summary().to_ascii_lowercase();
+                ["llvmpipe", "lavapipe", "swiftshader", "software"]
+                    .iter()
+                    .any(|n| s.contains(n))
+            })
+            .unwrap_or(true);
+            if probe.is_none() || software {
+                Ok((
+                    B::Parallel,
+                    Some("using the CPU solver: the only GPU adapter is a software one".into()),
+                ))
+            } else {
+                Ok((B::Gpu, None))
+            }
+        }
+    }
 }
 
 /// Muscle-driven facial animation (Platt & Badler 1981): FACS in, frames out.
@@ -174,24 +215,21 @@ struct Head {
     eyes: Vec<(String, Mesh, Vec<[f32; 3]>)>,
 }
 
-fn load_face(args: &Args) -> Result<Head> {
+fn load_face(args: &Args, backend: tension::core::Backend) -> Result<Head> {
+    let solver = tension::core::SolverConfig {
+        backend,
+        ..Face::default_solver_config()
+    };
     if args.face == "default" {
         if args.landmarks.is_some() {
             bail!("--landmarks is for an imported head (--face MESH); the default head knows its own");
         }
-        let (head, mut face) = if let Some(layout) = &args.layout {
-            let head = tension::face::generate_head(&tension::face::HeadParams::default(), args.resolution)?;
-            let layout = MuscleLayout::load(layout).with_context(|| format!("muscle layout {}", layout.display()))?;
-            let face = Face::new(
-                RigInput::generated(&head),
-                &layout,
-                &RigConfig::default(),
-                Face::default_solver_config(),
-            )?;
-            (head, face)
-        } else {
-            default_face(args.resolution)?
+        let head = tension::face::generate_head(&tension::face::HeadParams::default(), args.resolution)?;
+        let layout = match &args.layout {
+            Some(l) => MuscleLayout::load(l).with_context(|| format!("muscle layout {}", l.display()))?,
+            None => MuscleLayout::default_layout()?,
         };
+        let mut face = Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), solver)?;
         face.set_increments(args.increments.unwrap_or(4));
         let eyes = head
             .eyes
@@ -222,7 +260,7 @@ fn load_face(args: &Args) -> Result<Head> {
             RigInput::new(&imported.mesh, &landmarks),
             &layout,
             &RigConfig::default(),
-            Face::default_solver_config(),
+            solver,
         )
         .with_context(|| format!("rigging {}", path.display()))?;
         face.set_increments(args.increments.unwrap_or(4));
@@ -251,10 +289,9 @@ fn bar(len: usize, what: &str, quiet: bool) -> ProgressBar {
 
 fn run(args: &Args) -> Result<()> {
     let started = Instant::now();
-    match args.backend {
-        Backend::Gpu => bail!("the GPU solver is not in this build: use --backend cpu (or auto)"),
-        Backend::Auto if !args.quiet => eprintln!("note: no GPU solver in this build; solving on the CPU"),
-        _ => {}
+    let (backend, notice) = solver_backend(args.backend)?;
+    if let (Some(n), false) = (notice, args.quiet) {
+        eprintln!("note: {n}");
     }
     let scale = IntensityScale::default();
     let table = MuscleTable::default();
@@ -294,7 +331,7 @@ fn run(args: &Args) -> Result<()> {
             bail!("--gltf {}: the file name must end in .glb or .gltf", g.display());
         }
     }
-    let mut head = load_face(args)?;
+    let mut head = load_face(args, backend)?;
     let config = RenderConfig {
         width: args.size.width,
         height: args.size.height,
