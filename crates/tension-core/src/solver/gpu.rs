@@ -69,11 +69,12 @@ fn block_on<F: Future>(future: F) -> F::Output {
     }
 }
 
-/// Finds the best adapter there is: one instance over all backends, a hardware adapter first, then a
-/// fallback (software) one such as lavapipe. `WGPU_BACKEND` and wgpu's other variables are honoured.
+/// Finds the best adapter there is: one instance over the primary backends (Vulkan, Metal, DX12; GL's
+/// compute is too limited), a hardware adapter first, then a fallback (software) one such as lavapipe.
+/// `WGPU_BACKEND` and wgpu's other variables are honoured.
 fn find_adapter() -> Result<wgpu::Adapter, GpuError> {
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-    desc.backends = wgpu::Backends::all();
+    desc.backends = wgpu::Backends::PRIMARY;
     let instance = wgpu::Instance::new(desc.with_env());
     let request = |force_fallback_adapter| {
         block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
@@ -88,9 +89,9 @@ fn find_adapter() -> Result<wgpu::Adapter, GpuError> {
         Err(first) => request(true).map_err(|second| {
             let (first, second) = (first.to_string(), second.to_string());
             let tried = if first == second {
-                format!("all backends, hardware and fallback: {first}")
+                format!("Vulkan, Metal and DX12, hardware and fallback: {first}")
             } else {
-                format!("all backends: {first}; fallback adapter: {second}")
+                format!("Vulkan, Metal and DX12: {first}; fallback adapter: {second}")
             };
             GpuError::NoAdapter { tried }
         }),
