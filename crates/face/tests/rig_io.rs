@@ -172,3 +172,29 @@ fn an_embedding_engine_reads_positions_and_normals_into_its_own_buffers() {
     f.relax().expect("relax");
     assert!(f.landmark_positions()[48].y < smiling.y);
 }
+
+#[test]
+fn every_increment_is_reported_as_its_own_frame() {
+    let mut f = small_face();
+    f.set_increments(4);
+    let aus = facs::AuSet::parse("12E").expect("notation");
+    let (m, r) = f.status_for(&aus);
+    let mut corner = Vec::new();
+    let mut zyg = Vec::new();
+    f.apply_status(&m, &r, |face, frame| {
+        assert_eq!(frame.increment.of, 4);
+        assert_eq!(frame.increment.step as usize, frame.index + 1);
+        corner.push(face.landmark_positions()[54].y);
+        zyg.push(
+            face.muscle_status()
+                .get(facs::Muscle::ZygomaticusMajor, facs::Side::Left),
+        );
+    })
+    .expect("pose");
+    assert_eq!(corner.len(), 4);
+    assert!(
+        corner.windows(2).all(|w| w[1] > w[0]),
+        "the corner rises frame by frame: {corner:?}"
+    );
+    assert!(zyg.windows(2).all(|w| w[1] > w[0]), "the status ramps: {zyg:?}");
+}

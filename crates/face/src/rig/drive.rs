@@ -223,29 +223,64 @@ impl Face {
     ) -> Result<Vec<Increment>, RigError> {
         let change = self.change_to(muscles, rigid);
         let n = self.increments;
-        let start = (self.muscles.clone(), self.rigid);
-        let mut frames = Vec::new();
-        let it = tension_core::Increments::new(&mut self.solver, &change, n, IncrementPolicy::Converge)?;
-        let mut k = 0usize;
-        let mut reports = Vec::new();
-        for inc in it {
-            let inc = inc?;
-            k += 1;
+        // Validate the whole change before anything moves.
+        drop(tension_core::Increments::new(
+            &mut self.solver,
+            &change,
+            1,
+            IncrementPolicy::Converge,
+        )?);
+        let start_act: Vec<f32> = change
+            .activations
+            .iter()
+            .map(|&(m, _)| self.solver.activations()[m as usize])
+            .collect();
+        let start_hinge: Vec<f32> = change
+            .hinge_angles
+            .iter()
+            .map(|&(b, _)| self.solver.hinge_angles()[b as usize])
+            .collect();
+        let (start_m, start_r) = (self.muscles.clone(), self.rigid);
+        let mut reports = Vec::with_capacity(n as usize);
+        for k in 1..=n {
             let t = k as f32 / n as f32;
-            frames.push((start.0.lerp(muscles, t), lerp_rigid(&start.1, rigid, t), inc));
+            let lerp = |a: f32, b: f32| if k == n { b } else { a + (b - a) * t };
+            let step = StatusChange {
+                activations: change
+                    .activations
+                    .iter()
+                    .zip(&start_act)
+                    .map(|(&(m, a1), &a0)| (m, lerp(a0, a1)))
+                    .collect(),
+                hinge_angles: change
+                    .hinge_angles
+                    .iter()
+                    .zip(&start_hinge)
+                    .map(|(&(b, a1), &a0)| (b, lerp(a0, a1)))
+                    .collect(),
+            };
+            let mut one = tension_core::Increments::new(&mut self.solver, &step, 1, IncrementPolicy::Converge)?;
+            let report = match one.next() {
+                Some(r) => r?.report,
+                None => continue,
+            };
+            let inc = Increment { step: k, of: n, report };
             reports.push(inc);
-        }
-        self.muscles = muscles.clone();
-        self.rigid = *rigid;
-        // Frames are reported after the solver is released, from the increments' statuses and reports.
-        for (i, (m, r, inc)) in frames.iter().enumerate() {
+            // Each increment is a frame: the face holds its positions and its status when reported.
+            self.muscles = if k == n {
+                muscles.clone()
+            } else {
+                start_m.lerp(muscles, t)
+            };
+            self.rigid = if k == n { *rigid } else { lerp_rigid(&start_r, rigid, t) };
+            let (m, r) = (self.muscles.clone(), self.rigid);
             on_frame(
                 self,
                 &FaceFrame {
-                    index: i,
-                    muscles: m,
-                    rigid: r,
-                    increment: *inc,
+                    index: (k - 1) as usize,
+                    muscles: &m,
+                    rigid: &r,
+                    increment: inc,
                 },
             );
         }
