@@ -377,10 +377,27 @@ fn overflowing_positions_are_an_error_on_both_and_keep_the_last_valid_state() {
     }
 }
 
+/// With an adapter, Auto and Gpu resolve to the GPU; without one (e.g. `WGPU_BACKEND=metal` on
+/// Linux), Auto falls back to the CPU with a notice and a GPU solve is a typed error.
 #[test]
-fn backend_choice_resolves_to_the_gpu_when_there_is_an_adapter() {
-    let Some(_gpu) = gpu() else { return };
-    assert_eq!(BackendChoice::Gpu.resolve().unwrap(), (Backend::Gpu, None));
-    assert_eq!(BackendChoice::Auto.resolve().unwrap(), (Backend::Gpu, None));
+fn backend_choice_resolves_to_the_gpu_or_falls_back_with_a_notice() {
     assert_eq!(BackendChoice::Cpu.resolve().unwrap(), (Backend::Parallel, None));
+    if GpuSolver::new().is_ok() {
+        assert_eq!(BackendChoice::Gpu.resolve().unwrap(), (Backend::Gpu, None));
+        assert_eq!(BackendChoice::Auto.resolve().unwrap(), (Backend::Gpu, None));
+        return;
+    }
+    let (backend, notice) = BackendChoice::Auto.resolve().unwrap();
+    assert_eq!(backend, Backend::Parallel);
+    eprintln!("notice: {}", notice.expect("a fallback notice"));
+    assert!(matches!(BackendChoice::Gpu.resolve(), Err(GpuError::NoAdapter { .. })));
+    let sh = sheet(&SheetSpec::new(5, 5)).unwrap();
+    let mut s = Solver::new(
+        sh.net,
+        SolverConfig {
+            backend: Backend::Gpu,
+            ..SolverConfig::default()
+        },
+    );
+    assert!(matches!(s.solve(), Err(SolveError::Gpu(GpuError::NoAdapter { .. }))));
 }

@@ -17,6 +17,12 @@
 //! same sweeps with the same weights as the CPU would, and reads back only a kilobyte per batch, plus
 //! the positions at the end of a solve.
 //!
+//! Agreement: on Mesa lavapipe the positions are bit-identical to the reference's, in the same number
+//! of sweeps. A hardware GPU may fuse multiply-adds and round division and square roots an ulp
+//! differently, so `tests/gpu_parity.rs` bounds the difference: 1e-5 of the mean arc rest length after
+//! a sweep, 5e-3 at convergence. Limits: at most [`records::MAX_LAWS`] spring laws, and buffers within
+//! the device's binding size (a [`GpuError`] otherwise).
+//!
 //! ```no_run
 //! use tension_core::{Backend, GpuSolver, Solver, SolverConfig};
 //! # fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -188,8 +194,9 @@ impl GpuSolver {
         })
     }
 
-    /// Sweeps run between two readbacks of the convergence reductions (1 to 64; default 8). Fewer
-    /// read back more often and so stop sooner after convergence... but each readback waits for the GPU.
+    /// Sweeps run between two readbacks of the convergence reductions (1 to 64; default 8). The GPU
+    /// halts a batch itself at the sweep that converges, so this changes only how often the CPU waits
+    /// for the GPU: more sweeps mean fewer waits, and up to that many empty dispatches after a halt.
     pub fn with_sweeps_per_readback(mut self, sweeps: u32) -> Self {
         self.sweeps_per_readback = sweeps.clamp(1, MAX_BATCH as u32);
         self
