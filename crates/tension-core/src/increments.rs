@@ -90,10 +90,9 @@ impl<'a> Increments<'a> {
             *slot = a;
         }
         // Validates the range of every target without touching the solver.
-        let mut check = solver.clone_inputs_for_validation();
-        check.set_activations(&probe)?;
+        solver.check_activations(&probe)?;
         for &(b, angle) in &change.hinge_angles {
-            check.set_hinge_angle(b, angle)?;
+            solver.check_hinge_angle(b, angle)?;
         }
         let start_act = change
             .activations
@@ -182,56 +181,5 @@ impl Solver {
             done.push(inc);
         }
         Ok(done)
-    }
-
-    /// A cheap stand-in with this solver's muscles and bodies, for validating inputs only.
-    pub(crate) fn clone_inputs_for_validation(&self) -> InputCheck<'_> {
-        InputCheck { solver: self }
-    }
-}
-
-/// Validates activations and hinge angles against a solver without changing it.
-pub(crate) struct InputCheck<'a> {
-    solver: &'a Solver,
-}
-
-impl InputCheck<'_> {
-    fn set_activations(&mut self, a: &[f32]) -> Result<(), NetError> {
-        let muscles = self.solver.net().muscles();
-        if a.len() != muscles.len() {
-            return Err(NetError::UnknownId {
-                what: "muscle",
-                index: a.len(),
-                count: muscles.len(),
-            });
-        }
-        for (m, &v) in a.iter().enumerate() {
-            if !(0.0..=1.0).contains(&v) {
-                return Err(NetError::ActivationOutOfRange {
-                    muscle: m,
-                    name: muscles[m].name.clone(),
-                    value: v,
-                });
-            }
-        }
-        Ok(())
-    }
-    fn set_hinge_angle(&mut self, b: u32, angle: f32) -> Result<(), NetError> {
-        let count = self.solver.hinge_angles().len();
-        if b as usize >= count {
-            return Err(NetError::UnknownId {
-                what: "rigid body",
-                index: b as usize,
-                count,
-            });
-        }
-        if !angle.is_finite() {
-            return Err(NetError::NotFinite {
-                what: "hinge angle of body",
-                index: b as usize,
-                value: angle,
-            });
-        }
-        Ok(())
     }
 }

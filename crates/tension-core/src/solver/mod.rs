@@ -325,6 +325,13 @@ impl Solver {
 
     /// Sets every muscle's activation at once; checked before anything changes.
     pub fn set_activations(&mut self, activations: &[f32]) -> Result<(), NetError> {
+        self.check_activations(activations)?;
+        self.activations.copy_from_slice(activations);
+        Ok(())
+    }
+
+    /// Checks a full activation vector without applying it: one per muscle, each in [0, 1].
+    pub(crate) fn check_activations(&self, activations: &[f32]) -> Result<(), NetError> {
         if activations.len() != self.activations.len() {
             return Err(NetError::UnknownId {
                 what: "muscle",
@@ -341,7 +348,25 @@ impl Solver {
                 });
             }
         }
-        self.activations.copy_from_slice(activations);
+        Ok(())
+    }
+
+    /// Checks a hinge angle without applying it: the body exists and the angle is finite.
+    pub(crate) fn check_hinge_angle(&self, body: u32, angle_rad: f32) -> Result<(), NetError> {
+        if body as usize >= self.hinge_angles.len() {
+            return Err(NetError::UnknownId {
+                what: "rigid body",
+                index: body as usize,
+                count: self.hinge_angles.len(),
+            });
+        }
+        if !angle_rad.is_finite() {
+            return Err(NetError::NotFinite {
+                what: "hinge angle of body",
+                index: body as usize,
+                value: angle_rad,
+            });
+        }
         Ok(())
     }
 
@@ -378,20 +403,7 @@ impl Solver {
     /// Turns rigid body `body`'s hinge to `angle_rad` from rest, moving its bone points and the
     /// floors anchored on them. Flesh follows in the next solve.
     pub fn set_hinge_angle(&mut self, body: u32, angle_rad: f32) -> Result<(), NetError> {
-        if body as usize >= self.hinge_angles.len() {
-            return Err(NetError::UnknownId {
-                what: "rigid body",
-                index: body as usize,
-                count: self.hinge_angles.len(),
-            });
-        }
-        if !angle_rad.is_finite() {
-            return Err(NetError::NotFinite {
-                what: "hinge angle of body",
-                index: body as usize,
-                value: angle_rad,
-            });
-        }
+        self.check_hinge_angle(body, angle_rad)?;
         self.hinge_angles[body as usize] = angle_rad;
         self.apply_rigid_bodies();
         Ok(())
