@@ -10,6 +10,7 @@
 
 pub mod error;
 pub mod export;
+pub mod fidelity;
 pub mod head;
 pub mod import;
 pub mod landmarks;

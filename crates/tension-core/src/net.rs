@@ -269,7 +269,16 @@ impl NetBuilder {
     /// Adds a muscle; each fiber's heads are joined to its muscle point by arcs of law `head_law`.
     /// Returns the muscle's index.
     pub fn add_muscle(&mut self, muscle: Muscle, head_law: LawId) -> Result<u32, NetError> {
+        let laws: Vec<Vec<LawId>> = muscle.fibers.iter().map(|f| vec![head_law; f.heads.len()]).collect();
+        self.add_muscle_with_head_laws(muscle, &laws)
+    }
+
+    /// Adds a muscle whose heads are joined by arcs of their own laws: `head_laws[f][h]` joins head `h`
+    /// of fiber `f` to its muscle point, so an insertion can fall off smoothly towards its edge.
+    /// Returns the muscle's index.
+    pub fn add_muscle_with_head_laws(&mut self, muscle: Muscle, head_laws: &[Vec<LawId>]) -> Result<u32, NetError> {
         let index = self.muscles.len();
+        let head_law = head_laws.first().and_then(|l| l.first()).copied().unwrap_or(LawId(0));
         let bad = |why: String| NetError::InvalidMuscle {
             muscle: index,
             name: muscle.name.clone(),
@@ -314,9 +323,16 @@ impl NetBuilder {
                 self.check_point("fiber head", h)?;
             }
         }
-        for fiber in &muscle.fibers {
-            for &h in &fiber.heads {
-                self.add_arc(fiber.muscle_point, h, head_law)?;
+        for (f, fiber) in muscle.fibers.iter().enumerate() {
+            let laws = head_laws.get(f).filter(|l| l.len() == fiber.heads.len()).ok_or_else(|| {
+                bad(format!(
+                    "fiber {f}: {} heads but {} head laws",
+                    fiber.heads.len(),
+                    head_laws.get(f).map_or(0, Vec::len)
+                ))
+            })?;
+            for (&h, &law) in fiber.heads.iter().zip(laws) {
+                self.add_arc(fiber.muscle_point, h, law)?;
             }
         }
         let mut muscle = muscle;

@@ -11,23 +11,34 @@ use glam::Vec3;
 use std::collections::BTreeMap;
 use tension_core::{Fiber, Hinge, LawId, MuscleKind, NetBuilder, PointKind, SpringLaw, TensionNet};
 
-/// Material and rig parameters.
+/// Material and rig parameters. Every stiffness is per unit length or per unit area, so a head
+/// gives the same shape at 1k and at 100k vertices.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigConfig {
-    /// Skin arcs along the mesh edges.
+    /// Skin arcs along the mesh edges (a triangulated spring sheet's modulus does not depend on its
+    /// edge length).
     pub skin: SpringLaw,
     /// Bending arcs across each interior edge (between the two opposite vertices).
     pub bending: SpringLaw,
     /// Eyelid skin: soft and extensible, since the open lid's skin is folded in the crease.
     pub lid_skin: SpringLaw,
-    /// Arcs joining a muscle point to its heads.
+    /// Arcs joining a muscle point to its heads; `stiffness` is per cm^2 of insertion at full weight.
     pub muscle_head: SpringLaw,
-    /// Tissue stiffness per unit area over depth (force / cm, per cm^2 / cm).
-    pub tissue_modulus: f32,
+    /// Shear modulus of the soft tissue between skin and bone: a skin point of area `A` over tissue
+    /// of depth `d` resists sliding over the bone with `tissue_shear A / d` (force / cm).
+    pub tissue_shear: f32,
+    /// Compression modulus of the tissue: resistance to moving along the normal, `tissue_normal A / d`.
+    pub tissue_normal: f32,
     /// Limit stretch of tissue arcs.
     pub tissue_limit_stretch: f32,
     /// Scales every muscle's `max_force`.
     pub force_scale: f32,
+    /// A fiber's heads reach `head_falloff x head_radius_cm` from its insertion, their weight falling
+    /// smoothly from 1 at the insertion to 0 there.
+    pub head_falloff: f32,
+    /// Reach of the lid skin that follows the upper / lower lid margin, cm at the reference scale:
+    /// the weight falls from 1 at the margin to 0 at this distance along the skin.
+    pub lid_reach_cm: [f32; 2],
 }
 
 impl Default for RigConfig {
@@ -37,11 +48,79 @@ impl Default for RigConfig {
             bending: SpringLaw::new(0.3, 1.6, 1.0),
             lid_skin: SpringLaw::new(0.25, 2.5, 0.1),
             muscle_head: SpringLaw::new(2.0, 1.5, 0.3),
-            tissue_modulus: 3.0,
-            tissue_limit_stretch: 4.0,
+            tissue_shear: 0.4,
+            tissue_normal: 6.0,
+            tissue_limit_stretch: 10.0,
             force_scale: 8.0,
+            head_falloff: 1.75,
+            lid_reach_cm: [1.0, 0.6],
         }
     }
+}
+
+impl RigConfig {
+    /// The names [`RigConfig::set`] takes, for tools that tune a rig (`fidelity --set`, `fit`).
+    pub const PARAMETERS: &'static [&'static str] = &[
+        "skin",
+        "skin_limit",
+        "skin_compression",
+        "bending",
+        "lid_skin",
+        "muscle_head",
+        "tissue_shear",
+        "tissue_normal",
+        "force_scale",
+        "head_falloff",
+        "lid_reach_upper",
+        "lid_reach_lower",
+    ];
+
+    /// Sets one scalar parameter by name (see [`RigConfig::PARAMETERS`]); the value must be finite
+    /// and positive (limits greater than 1, compression at most 1).
+    pub fn set(&mut self, name: &str, value: f32) -> Result<(), String> {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(format!("{name} must be finite and positive, got {value}"));
+        }
+        match name {
+            "skin" => self.skin.stiffness = value,
+            "skin_limit" if value > 1.0 => self.skin.limit_stretch = value,
+            "skin_compression" if value <= 1.0 => self.skin.compression = value,
+            "bending" => self.bending.stiffness = value,
+            "lid_skin" => self.lid_skin.stiffness = value,
+            "muscle_head" => self.muscle_head.stiffness = value,
+            "tissue_shear" => self.tissue_shear = value,
+            "tissue_normal" => self.tissue_normal = value,
+            "force_scale" => self.force_scale = value,
+            "head_falloff" if value >= 1.0 => self.head_falloff = value,
+            "lid_reach_upper" => self.lid_reach_cm[0] = value,
+            "lid_reach_lower" => self.lid_reach_cm[1] = value,
+            "skin_limit" | "head_falloff" => return Err(format!("{name} must be greater than 1, got {value}")),
+            "skin_compression" => return Err(format!("{name} must be at most 1, got {value}")),
+            _ => {
+                return Err(format!(
+                    "unknown rig parameter `{name}` (one of {})",
+                    Self::PARAMETERS.join(", ")
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One vertex of a lid margin, turned by its own hinge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LidMargin {
+    /// 0 for the right eye, 1 for the left.
+    pub eye: usize,
+    /// Whether it is on the lower lid.
+    pub lower: bool,
+    /// Its rigid body.
+    pub body: u32,
+    /// Angle between it and the opposite margin at the same x, radians: closing turns the upper
+    /// and lower margins towards each other by this much in all.
+    pub gap_rad: f32,
+    /// `gap_rad` over the eye's widest gap: 1 mid-lid, 0 at the corners.
+    pub profile: f32,
 }
 
 /// Where the pieces of a face are in its net.
@@ -53,12 +132,11 @@ pub struct RigMap {
     pub muscles: BTreeMap<(Muscle, Side), u32>,
     /// The jaw's rigid body.
     pub jaw_body: Option<u32>,
-    /// Rigid bodies of the [upper, lower] lid margin of the [right, left] eye.
-    pub lid_bodies: [[Option<u32>; 2]; 2],
+    /// The lid margins: every margin vertex turns on its own hinge about its eyeball's centre, so
+    /// each closes by the angle that meets the opposite margin (the head's own eye contour).
+    pub lid_margins: Vec<LidMargin>,
     /// Radius from the eyeball centre to the lid margin, per eye, cm.
     pub lid_radius: [f32; 2],
-    /// Upper-lid angle that closes each eye (meets the lower margin), radians.
-    pub lid_close_rad: [f32; 2],
     /// The head's scale (biocular width / 9.6 cm).
     pub scale: f32,
     /// Muscle fibers for drawing: (muscle point, anchor point) pairs.
@@ -137,13 +215,23 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
                 w.len()
             )));
         }
-        None => estimate::estimate_jaw_weights(pos, &lm, &hinge),
+        None => estimate::estimate_jaw_weights_on_mesh(mesh, &lm, &hinge),
     };
     let lids = match input.lids {
         Some(l) => Some(l.clone()),
-        None => estimate::lids_through_landmarks(mesh, input.landmarks),
+        // The eye openings' own contours where the mesh has them, else paths through the landmarks.
+        None => estimate::find_lids(mesh, &lm).or_else(|| estimate::lids_through_landmarks(mesh, input.landmarks)),
     };
+    if let Some(l) = &lids
+        && let Some(v) = l
+            .iter()
+            .flat_map(|e| e.upper.iter().chain(&e.lower))
+            .find(|&&v| v as usize >= n)
+    {
+        return Err(RigError::Hint(format!("lid margin vertex {v} is out of range (the mesh has {n} vertices)")));
+    }
     let eye_centres = input.eye_centres.unwrap_or_else(|| estimate::estimate_eye_centres(&lm));
+    let margins = lid_margins(pos, &lids, &eye_centres);
 
     // Kinematic lid margins: skin vertices carried by hinges. Corners stay fixed.
     let mut kinematic = vec![false; n];
@@ -153,6 +241,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             for v in eye.upper.iter().chain(&eye.lower) {
                 kinematic[*v as usize] = true;
             }
+            let _ = e;
             // Lid skin: within the orbit ellipse around the eye, soft and extensible.
             let c = (lm[36 + 6 * e] + lm[39 + 6 * e] + lm[37 + 6 * e] + lm[40 + 6 * e]) / 4.0;
             for (i, p) in pos.iter().enumerate() {
@@ -168,8 +257,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     let skin_law = b.add_law(cfg.skin)?;
     let bend_law = b.add_law(cfg.bending)?;
     let lid_law = b.add_law(cfg.lid_skin)?;
-    let head_law = b.add_law(cfg.muscle_head)?;
-    // Tissue stiffness varies with area and depth: quantised into 8 log-spaced laws.
+    // Vertex areas (a third of each triangle), the measure every per-area stiffness is taken over.
     let mut area = vec![0.0f32; n];
     for t in &mesh.triangles {
         let [a, bb, c] = t.map(|i| pos[i as usize]);
@@ -178,19 +266,6 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             area[i as usize] += ar;
         }
     }
-    let k_t: Vec<f32> = (0..n).map(|i| cfg.tissue_modulus * area[i] / depth[i]).collect();
-    let (kmin, kmax) = k_t
-        .iter()
-        .filter(|k| **k > 0.0)
-        .fold((f32::INFINITY, 0.0f32), |(lo, hi), &k| (lo.min(k), hi.max(k)));
-    const BINS: usize = 8;
-    let (lkmin, lkmax) = (kmin.max(1.0e-9).ln(), kmax.max(kmin.max(1.0e-9) * 1.0001).ln());
-    let mut tissue_laws: Vec<LawId> = Vec::new();
-    for bin in 0..BINS {
-        let k = (lkmin + (lkmax - lkmin) * (bin as f32 + 0.5) / BINS as f32).exp();
-        tissue_laws.push(b.add_law(SpringLaw::new(k, cfg.tissue_limit_stretch, 0.5))?);
-    }
-    let bin_of = |k: f32| (((k.max(1.0e-9).ln() - lkmin) / (lkmax - lkmin) * BINS as f32) as usize).min(BINS - 1);
 
     for i in 0..n {
         b.add_point(pos[i], if kinematic[i] { PointKind::Bone } else { PointKind::Skin })?;
@@ -226,41 +301,90 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             b.add_arc(o1, o2, bend_law)?;
         }
     }
-    // Tissue: straight down to the bone point under the vertex, and slanted to its neighbours' bone points.
     let mut ring: Vec<Vec<u32>> = vec![Vec::new(); n];
     for &(a, c) in edge_opp.keys() {
         ring[a as usize].push(c);
         ring[c as usize].push(a);
     }
+
+    // What each skin point's tissue holds on to: the skull, the jaw, a lid margin, blended by weight,
+    // so the skin over the jaw's edge and around the eyes follows its bone smoothly instead of tearing.
+    let lid_weights = lid_attachment(pos, &ring, &margins, &lid_area, &kinematic, cfg.lid_reach_cm.map(|r| r * scale));
+    let mut attach: Vec<Vec<(usize, f32, u32)>> = vec![Vec::new(); n];
+    let mut body_points: Vec<Vec<u32>> = vec![Vec::new(); FIRST_MARGIN + margins.len()];
     for i in 0..n {
         if kinematic[i] {
             continue;
         }
-        let law = tissue_laws[bin_of(k_t[i])];
-        let (iu, bi) = (i as u32, bone_start + i as u32);
-        if !lid_area[i] {
-            b.add_arc(iu, bi, law)?;
-            for &j in &ring[i] {
-                // Slanted arcs only within one bone body: across the jaw's edge they would tear when it opens.
-                let same_body = (jaw_w[i] > 0.5) == (jaw_w[j as usize] > 0.5);
-                if same_body && (pos[i] - (pos[j as usize] - nrm[j as usize] * depth[j as usize])).length() > 0.0 {
-                    b.add_arc(iu, bone_start + j, law)?;
-                }
+        let (lid_slot, w_lid) = lid_weights[i];
+        let w_jaw = if w_lid > 0.0 { 0.0 } else { jaw_w[i].clamp(0.0, 1.0) };
+        let mut parts = vec![(SKULL, 1.0 - w_jaw - w_lid), (JAW, w_jaw)];
+        if w_lid > 0.0 {
+            parts.push((lid_slot, w_lid));
+        }
+        parts.retain(|p| p.1 > ATTACH_MIN);
+        let total: f32 = parts.iter().map(|p| p.1).sum();
+        parts.sort_by(|a, c| c.1.total_cmp(&a.1));
+        for (k, (slot, w)) in parts.into_iter().enumerate() {
+            // The heaviest attachment uses the bone point under the vertex; the others a twin of it.
+            let point = if k == 0 {
+                bone_start + i as u32
+            } else {
+                b.add_point(pos[i] - nrm[i] * depth[i], PointKind::Bone)?
+            };
+            if slot != SKULL {
+                body_points[slot].push(point);
+            }
+            attach[i].push((slot, w / total, point));
+        }
+    }
+    // Tissue arcs: straight down to the bone under the point, and slanted to its neighbours' bone
+    // points of the same body. Their stiffnesses are solved so that the point resists sliding with
+    // `tissue_shear A / d` and sinking with `tissue_normal A / d`, whatever its edge lengths.
+    let mut tissue_arcs: Vec<(u32, u32, f32)> = Vec::new();
+    for i in 0..n {
+        let nrm_i = nrm[i];
+        let kt = cfg.tissue_shear * area[i] / depth[i];
+        let kn = cfg.tissue_normal * area[i] / depth[i];
+        for &(slot, w, point) in &attach[i] {
+            let slanted: Vec<u32> = ring[i]
+                .iter()
+                .filter_map(|&j| attach[j as usize].iter().find(|a| a.0 == slot).map(|a| a.2))
+                .filter(|&q| (b.position(q).unwrap_or(pos[i]) - pos[i]).length() > 0.0)
+                .collect();
+            let (mut s_h, mut s_d) = (0.0f32, 0.0f32);
+            for &q in &slanted {
+                let v = b.position(q).unwrap_or(pos[i]) - pos[i];
+                let l2 = v.length_squared();
+                let d2 = v.dot(nrm_i).powi(2);
+                s_d += d2 / l2;
+                s_h += (l2 - d2) / l2;
+            }
+            let k_slant = if s_h > 1.0e-6 { 2.0 * kt / s_h } else { 0.0 };
+            let k_straight = (kn - k_slant * s_d).max(0.2 * kn);
+            tissue_arcs.push((i as u32, point, w * k_straight));
+            for q in slanted {
+                tissue_arcs.push((i as u32, q, w * k_slant));
             }
         }
-        b.set_floor(iu, bi, nrm[i])?;
+        if let Some(&(_, _, point)) = attach[i].first() {
+            b.set_floor(i as u32, point, nrm_i)?;
+        }
     }
+    add_binned_arcs(
+        &mut b,
+        &tissue_arcs,
+        TISSUE_BINS,
+        |k| SpringLaw::new(k, cfg.tissue_limit_stretch, 0.5),
+    )?;
 
     // The jaw: bone points of vertices that follow it.
-    let mut jaw_points: Vec<u32> = (0..n)
-        .filter(|&i| jaw_w[i] > 0.5)
-        .map(|i| bone_start + i as u32)
-        .collect();
+    let mut jaw_points = std::mem::take(&mut body_points[JAW]);
 
     // Muscles.
     let eligible: Vec<bool> = (0..n).map(|i| !kinematic[i]).collect();
     // Per muscle and side: its kind, its fibers and their summed peak force.
-    type Group = (Option<MuscleKind>, Vec<Fiber>, f32);
+    type Group = (Option<MuscleKind>, Vec<Fiber>, f32, Vec<Vec<f32>>);
     let mut groups: BTreeMap<(Muscle, Side), Group> = BTreeMap::new();
     let mut fibers_out = Vec::new();
     for entry in &layout.muscles {
@@ -271,27 +395,25 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         };
         for &side in sides {
             let mirror = side == Side::Left;
-            let fibers = build_entry(
-                &mut b,
-                entry,
-                mirror,
-                &lm,
-                layout_scale,
+            let surface = Surface {
                 pos,
-                &nrm,
-                &depth,
-                &jaw_w,
-                &eligible,
+                nrm: &nrm,
+                depth: &depth,
+                jaw_w: &jaw_w,
+                eligible: &eligible,
+                area: &area,
                 bone_start,
-                &mut jaw_points,
-            )?;
+            };
+            let (fibers, head_k) = build_entry(&mut b, entry, mirror, &lm, layout_scale, &surface, cfg, &mut jaw_points)?;
             let kind = match entry.kind {
                 LayoutKind::Linear => MuscleKind::Linear,
                 LayoutKind::Sphincter => MuscleKind::Sphincter {
                     normal: Vec3::from_array(entry.normal.unwrap_or([0.0, 0.0, 1.0])),
                 },
             };
-            let g = groups.entry((entry.muscle, side)).or_insert((None, Vec::new(), 0.0));
+            let g = groups
+                .entry((entry.muscle, side))
+                .or_insert((None, Vec::new(), 0.0, Vec::new()));
             if g.0
                 .is_some_and(|k| std::mem::discriminant(&k) != std::mem::discriminant(&kind))
             {
@@ -305,10 +427,14 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             // Fibers of one muscle share its peak force per fiber: keep the entry's total by weighting count.
             g.2 += per_fiber * fibers.len() as f32;
             g.1.extend(fibers);
+            g.3.extend(head_k);
         }
     }
+    // Head arcs share a few laws, log-spaced over the stiffnesses the insertions ask for.
+    let all_k: Vec<f32> = groups.values().flat_map(|g| g.3.iter().flatten().copied()).collect();
+    let head_bins = LawBins::new(&mut b, &all_k, HEAD_BINS, |k| SpringLaw::new(k, cfg.muscle_head.limit_stretch, cfg.muscle_head.compression))?;
     let mut muscles = BTreeMap::new();
-    for ((m, side), (kind, fibers, total)) in groups {
+    for ((m, side), (kind, fibers, total, head_k)) in groups {
         let count = fibers.len().max(1) as f32;
         for f in &fibers {
             fibers_out.push((f.muscle_point, f.anchor, 0));
@@ -318,14 +444,18 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         } else {
             format!("{}.{}", m.name(), if side == Side::Left { "left" } else { "right" })
         };
-        let id = b.add_muscle(
+        let laws: Vec<Vec<LawId>> = head_k
+            .iter()
+            .map(|ks| ks.iter().map(|&k| head_bins.law(k)).collect())
+            .collect();
+        let id = b.add_muscle_with_head_laws(
             tension_core::Muscle {
                 name,
                 kind: kind.unwrap_or(MuscleKind::Linear),
                 max_force: total / count,
                 fibers,
             },
-            head_law,
+            &laws,
         )?;
         muscles.insert((m, side), id);
         let start = fibers_out.len() - count as usize;
@@ -350,40 +480,44 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         )?)
     };
 
-    let mut lid_bodies = [[None; 2]; 2];
     let mut lid_radius = [1.2 * scale; 2];
-    let mut lid_close = [0.0f32; 2];
-    if let Some(l) = &lids {
-        for (e, eye) in l.iter().enumerate() {
-            let c = eye_centres[e];
-            let angle_of = |v: u32| {
-                let d = pos[v as usize] - c;
-                d.y.atan2(d.z)
-            };
-            let inner = |v: &Vec<u32>| {
-                if v.len() > 2 {
-                    v[1..v.len() - 1].to_vec()
-                } else {
-                    Vec::new()
-                }
-            };
-            let (up, lo) = (inner(&eye.upper), inner(&eye.lower));
-            if up.is_empty() || lo.is_empty() {
-                continue;
-            }
-            let mid = |v: &Vec<u32>| v[v.len() / 2];
-            lid_close[e] = (angle_of(mid(&up)) - angle_of(mid(&lo))).max(0.0);
-            lid_radius[e] = (pos[mid(&up) as usize] - c).length().max(0.3 * scale);
-            let hinge = Hinge {
-                pivot: c,
+    for (e, r) in lid_radius.iter_mut().enumerate() {
+        let c = eye_centres[e];
+        let near: Vec<f32> = margins
+            .iter()
+            .filter(|m| m.eye == e)
+            .map(|m| (pos[m.vertex as usize] - c).length())
+            .collect();
+        if !near.is_empty() {
+            *r = (near.iter().sum::<f32>() / near.len() as f32).max(0.3 * scale);
+        }
+    }
+    let mut lid_margins = Vec::with_capacity(margins.len());
+    for (k, m) in margins.iter().enumerate() {
+        let mut points = vec![m.vertex];
+        points.append(&mut body_points[FIRST_MARGIN + k]);
+        let name = format!(
+            "{}_lid.{}.{}",
+            if m.lower { "lower" } else { "upper" },
+            if m.eye == 0 { "right" } else { "left" },
+            m.vertex
+        );
+        let body = b.add_rigid_body(
+            &name,
+            Hinge {
+                pivot: eye_centres[m.eye],
                 axis: Vec3::X,
                 angle_rad: 0.0,
-            };
-            lid_bodies[e][0] =
-                Some(b.add_rigid_body(if e == 0 { "upper_lid.right" } else { "upper_lid.left" }, hinge, up)?);
-            lid_bodies[e][1] =
-                Some(b.add_rigid_body(if e == 0 { "lower_lid.right" } else { "lower_lid.left" }, hinge, lo)?);
-        }
+            },
+            points,
+        )?;
+        lid_margins.push(LidMargin {
+            eye: m.eye,
+            lower: m.lower,
+            body,
+            gap_rad: m.gap_rad,
+            profile: m.profile,
+        });
     }
     let net = b.build()?;
     Ok((
@@ -392,9 +526,8 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             bone_start,
             muscles,
             jaw_body,
-            lid_bodies,
+            lid_margins,
             lid_radius,
-            lid_close_rad: lid_close,
             scale,
             fibers: fibers_out,
             jaw_max_rad: layout.jaw.max_open_deg.to_radians(),
@@ -404,22 +537,36 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     ))
 }
 
-/// Pushes `p` down onto the bone if it lies above the bone under its surface vertex; returns the point
-/// and whether that vertex follows the jaw.
-fn onto_bone(
-    p: Vec3,
-    pos: &[Vec3],
-    nrm: &[Vec3],
-    depth: &[f32],
-    jaw_w: &[f32],
-    eligible: &[bool],
-) -> Option<(Vec3, bool)> {
-    let u = surface_vertex(pos, nrm, eligible, p)? as usize;
-    let bone = pos[u] - nrm[u] * depth[u];
-    let above = (p - bone).dot(nrm[u]);
-    Some((if above > 0.0 { p - nrm[u] * above } else { p }, jaw_w[u] > 0.5))
+/// The skin surface a muscle is placed on.
+struct Surface<'a> {
+    pos: &'a [Vec3],
+    nrm: &'a [Vec3],
+    depth: &'a [f32],
+    jaw_w: &'a [f32],
+    eligible: &'a [bool],
+    area: &'a [f32],
+    bone_start: u32,
 }
 
+impl Surface<'_> {
+    /// Pushes `p` down onto the bone if it lies above the bone under its surface vertex; returns the
+    /// point and whether that vertex follows the jaw.
+    fn onto_bone(&self, p: Vec3) -> Option<(Vec3, bool)> {
+        let u = surface_vertex(self.pos, self.nrm, self.eligible, p)? as usize;
+        let bone = self.pos[u] - self.nrm[u] * self.depth[u];
+        let above = (p - bone).dot(self.nrm[u]);
+        Some((if above > 0.0 { p - self.nrm[u] * above } else { p }, self.jaw_w[u] > 0.5))
+    }
+}
+
+/// Weight of a head at distance `d` from its fiber's insertion, reach `r`: 1 at the insertion,
+/// falling smoothly (with zero slope at both ends) to 0 at `r`.
+fn head_weight(d: f32, r: f32) -> f32 {
+    let t = (d / r).clamp(0.0, 1.0);
+    (1.0 - t * t).powi(2)
+}
+
+/// Adds one layout entry's fibers; returns them with each head's arc stiffness.
 #[allow(clippy::too_many_arguments)]
 fn build_entry(
     b: &mut NetBuilder,
@@ -427,33 +574,44 @@ fn build_entry(
     mirror: bool,
     lm: &[Vec3; 68],
     s: f32,
-    pos: &[Vec3],
-    nrm: &[Vec3],
-    depth: &[f32],
-    jaw_w: &[f32],
-    eligible: &[bool],
-    bone_start: u32,
+    surf: &Surface,
+    cfg: &RigConfig,
     jaw_points: &mut Vec<u32>,
-) -> Result<Vec<Fiber>, RigError> {
+) -> Result<(Vec<Fiber>, Vec<Vec<f32>>), RigError> {
     let no_surface = || RigError::Hint(format!("{}: no front-facing skin under the muscle", e.muscle.name()));
-    let radius = e.head_radius_cm * s;
+    let reach = e.head_radius_cm * s * cfg.head_falloff;
+    let (pos, nrm) = (surf.pos, surf.nrm);
     let mut fibers = Vec::new();
+    let mut head_k = Vec::new();
     let mut add_fiber = |b: &mut NetBuilder, skin_at: Vec3, anchor: u32| -> Result<(), RigError> {
-        let v = surface_vertex(pos, nrm, eligible, skin_at).ok_or_else(no_surface)? as usize;
-        let mut heads: Vec<u32> = (0..pos.len())
-            .filter(|&i| eligible[i] && (pos[i] - pos[v]).length() <= radius)
-            .map(|i| i as u32)
-            .collect();
+        let v = surface_vertex(pos, nrm, surf.eligible, skin_at).ok_or_else(no_surface)? as usize;
+        let mut heads = Vec::new();
+        let mut ks = Vec::new();
+        for i in 0..pos.len() {
+            let d = (pos[i] - pos[v]).length();
+            // Only skin on the same side of the surface (not the lip or lid across an opening).
+            if !surf.eligible[i] || d >= reach || nrm[i].dot(nrm[v]) < 0.3 {
+                continue;
+            }
+            let w = head_weight(d, reach);
+            if w < 0.02 {
+                continue;
+            }
+            heads.push(i as u32);
+            ks.push(cfg.muscle_head.stiffness * surf.area[i] * w);
+        }
         if heads.is_empty() {
             heads.push(v as u32);
+            ks.push(cfg.muscle_head.stiffness * surf.area[v].max(1.0e-4));
         }
-        let mp = b.add_point(pos[v] - nrm[v] * (0.4 * depth[v]), PointKind::Muscle)?;
-        b.set_floor(mp, bone_start + v as u32, nrm[v])?;
+        let mp = b.add_point(pos[v] - nrm[v] * (0.4 * surf.depth[v]), PointKind::Muscle)?;
+        b.set_floor(mp, surf.bone_start + v as u32, nrm[v])?;
         fibers.push(Fiber {
             muscle_point: mp,
             anchor,
             heads,
         });
+        head_k.push(ks);
         Ok(())
     };
     match e.kind {
@@ -463,15 +621,14 @@ fn build_entry(
             };
             let origin = anchor_point(lm, o, mirror, s);
             let insertion = anchor_point(lm, ins, mirror, s);
-            let v = surface_vertex(pos, nrm, eligible, insertion).ok_or_else(no_surface)? as usize;
+            let v = surface_vertex(pos, nrm, surf.eligible, insertion).ok_or_else(no_surface)? as usize;
             let pull = (origin - pos[v]).normalize_or(Vec3::Y);
             let across = pull.cross(nrm[v]).normalize_or(Vec3::X);
             let nf = e.fibers as usize;
             for f in 0..nf {
                 let t = if nf > 1 { f as f32 / (nf - 1) as f32 - 0.5 } else { 0.0 };
                 let shift = across * (t * e.spread_cm * s);
-                let (o_pt, on_jaw) =
-                    onto_bone(origin + shift, pos, nrm, depth, jaw_w, eligible).ok_or_else(no_surface)?;
+                let (o_pt, on_jaw) = surf.onto_bone(origin + shift).ok_or_else(no_surface)?;
                 let anchor = b.add_point(o_pt, PointKind::Bone)?;
                 if on_jaw {
                     jaw_points.push(anchor);
@@ -483,7 +640,7 @@ fn build_entry(
             let Some(c) = &e.centre else { return Err(no_surface()) };
             let centre = anchor_point(lm, c, mirror, s);
             let [ax, ay] = e.semi_axes_cm.unwrap_or([1.0, 1.0]);
-            let (c_pt, _) = onto_bone(centre, pos, nrm, depth, jaw_w, eligible).ok_or_else(no_surface)?;
+            let (c_pt, _) = surf.onto_bone(centre).ok_or_else(no_surface)?;
             let anchor = b.add_point(c_pt, PointKind::Bone)?;
             for k in 0..e.fibers {
                 let a = k as f32 / e.fibers as f32 * std::f32::consts::TAU;
@@ -492,5 +649,204 @@ fn build_entry(
             }
         }
     }
-    Ok(fibers)
+    Ok((fibers, head_k))
+}
+
+/// Attachment slots: the skull (fixed), the jaw, and the [upper, lower] lid of each eye.
+const SKULL: usize = 0;
+const JAW: usize = 1;
+/// Slot of the first lid margin vertex (one slot per margin vertex follows).
+const FIRST_MARGIN: usize = 2;
+/// Attachments lighter than this are dropped (the rest renormalised).
+const ATTACH_MIN: f32 = 0.02;
+/// Laws the tissue arcs and the head arcs share out (log-spaced stiffness bins); with the skin,
+/// bending and lid laws and the null law they stay within the 16 laws the fast sweep keeps in registers.
+const TISSUE_BINS: usize = 8;
+const HEAD_BINS: usize = 4;
+
+
+/// A margin vertex before its body exists.
+struct MarginVertex {
+    eye: usize,
+    lower: bool,
+    vertex: u32,
+    gap_rad: f32,
+    profile: f32,
+}
+
+/// The margin vertices of both eyes (corners excluded: they stay), each with the angle about the
+/// eyeball centre between it and the opposite margin at its x.
+fn lid_margins(pos: &[Vec3], lids: &Option<[crate::EyeLids; 2]>, centres: &[Vec3; 2]) -> Vec<MarginVertex> {
+    let Some(lids) = lids else { return Vec::new() };
+    let mut out = Vec::new();
+    for (e, eye) in lids.iter().enumerate() {
+        let c = centres[e];
+        let angle = |v: u32| {
+            let d = pos[v as usize] - c;
+            d.y.atan2(d.z)
+        };
+        // Angle of a margin (sorted by x) at `x`, linearly interpolated.
+        let at = |margin: &[u32], x: f32| -> Option<f32> {
+            let xs: Vec<(f32, f32)> = margin.iter().map(|&v| (pos[v as usize].x, angle(v))).collect();
+            let (first, last) = (xs.first()?, xs.last()?);
+            if x <= first.0 {
+                return Some(first.1);
+            }
+            for w in xs.windows(2) {
+                if x <= w[1].0 {
+                    let t = (x - w[0].0) / (w[1].0 - w[0].0).max(1.0e-6);
+                    return Some(w[0].1 + (w[1].1 - w[0].1) * t);
+                }
+            }
+            Some(last.1)
+        };
+        let inner = |v: &Vec<u32>| if v.len() > 2 { v[1..v.len() - 1].to_vec() } else { Vec::new() };
+        let mut eye_out = Vec::new();
+        for (lower, margin, other) in [(false, &eye.upper, &eye.lower), (true, &eye.lower, &eye.upper)] {
+            for v in inner(margin) {
+                let Some(a_other) = at(other, pos[v as usize].x) else { continue };
+                let gap = if lower { a_other - angle(v) } else { angle(v) - a_other };
+                eye_out.push(MarginVertex {
+                    eye: e,
+                    lower,
+                    vertex: v,
+                    gap_rad: gap.max(0.0),
+                    profile: 0.0,
+                });
+            }
+        }
+        let widest = eye_out.iter().map(|m| m.gap_rad).fold(0.0f32, f32::max);
+        for m in &mut eye_out {
+            m.profile = if widest > 0.0 { m.gap_rad / widest } else { 0.0 };
+        }
+        out.extend(eye_out);
+    }
+    out
+}
+
+/// Per skin vertex, the body slot of the margin vertex its lid skin follows and how much: 1 beside
+/// the margin, falling smoothly to 0 at `reach` [upper, lower] cm along the skin; (SKULL, 0)
+/// outside the lids.
+fn lid_attachment(
+    pos: &[Vec3],
+    ring: &[Vec<u32>],
+    margins: &[MarginVertex],
+    lid_area: &[bool],
+    kinematic: &[bool],
+    reach: [f32; 2],
+) -> Vec<(usize, f32)> {
+    let mut out = vec![(SKULL, 0.0f32); pos.len()];
+    for lower in [false, true] {
+        let k = lower as usize;
+        let sources: Vec<(u32, usize)> = margins
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| m.lower == lower)
+            .map(|(i, m)| (m.vertex, FIRST_MARGIN + i))
+            .collect();
+        let (dist, from) = geodesic(pos, ring, &sources, reach[k], lid_area);
+        for i in 0..pos.len() {
+            if kinematic[i] || !lid_area[i] || !dist[i].is_finite() {
+                continue;
+            }
+            // The margin's own reach shrinks towards the corners, where the lids hardly move.
+            let profile = margins[from[i] - FIRST_MARGIN].profile;
+            let w = (1.0 - smoothstep(0.0, reach[k], dist[i])) * profile.sqrt();
+            if w > out[i].1 {
+                out[i] = (from[i], w);
+            }
+        }
+    }
+    out
+}
+
+fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
+    let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Distance along the skin's edges from the nearest of `sources` (vertex, tag), and that source's
+/// tag, up to `limit` (infinite beyond), walking only through vertices where `inside` holds.
+fn geodesic(
+    pos: &[Vec3],
+    ring: &[Vec<u32>],
+    sources: &[(u32, usize)],
+    limit: f32,
+    inside: &[bool],
+) -> (Vec<f32>, Vec<usize>) {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    let mut dist = vec![f32::INFINITY; pos.len()];
+    let mut from = vec![0usize; pos.len()];
+    let mut heap = BinaryHeap::new();
+    for &(s, tag) in sources {
+        if (s as usize) < pos.len() {
+            dist[s as usize] = 0.0;
+            from[s as usize] = tag;
+            heap.push(Reverse((0u32, s)));
+        }
+    }
+    while let Some(Reverse((dk, v))) = heap.pop() {
+        let d = f32::from_bits(dk);
+        if d > dist[v as usize] {
+            continue;
+        }
+        for &w in &ring[v as usize] {
+            let nd = d + (pos[v as usize] - pos[w as usize]).length();
+            if nd < dist[w as usize] && nd <= limit && inside[w as usize] {
+                dist[w as usize] = nd;
+                from[w as usize] = from[v as usize];
+                heap.push(Reverse((nd.to_bits(), w)));
+            }
+        }
+    }
+    (dist, from)
+}
+
+/// A family of laws over log-spaced stiffness bins: arcs that ask for stiffness `k` get the bin's law.
+struct LawBins {
+    laws: Vec<LawId>,
+    lo: f32,
+    hi: f32,
+}
+
+impl LawBins {
+    fn new(b: &mut NetBuilder, ks: &[f32], bins: usize, law: impl Fn(f32) -> SpringLaw) -> Result<Self, RigError> {
+        let (kmin, kmax) = ks
+            .iter()
+            .filter(|k| **k > 0.0 && k.is_finite())
+            .fold((f32::INFINITY, 0.0f32), |(lo, hi), &k| (lo.min(k), hi.max(k)));
+        let kmin = if kmin.is_finite() { kmin } else { 1.0 };
+        let (lo, hi) = (kmin.max(1.0e-9).ln(), kmax.max(kmin * 1.0001).ln());
+        let mut laws = Vec::with_capacity(bins);
+        for bin in 0..bins {
+            let k = (lo + (hi - lo) * (bin as f32 + 0.5) / bins as f32).exp();
+            laws.push(b.add_law(law(k))?);
+        }
+        Ok(Self { laws, lo, hi })
+    }
+
+    fn law(&self, k: f32) -> LawId {
+        let n = self.laws.len();
+        let t = (k.max(1.0e-9).ln() - self.lo) / (self.hi - self.lo);
+        self.laws[((t * n as f32).max(0.0) as usize).min(n - 1)]
+    }
+}
+
+/// Adds `(a, b, stiffness)` arcs through `bins` log-spaced laws made by `law`; arcs asking for no
+/// stiffness are left out.
+fn add_binned_arcs(
+    b: &mut NetBuilder,
+    arcs: &[(u32, u32, f32)],
+    bins: usize,
+    law: impl Fn(f32) -> SpringLaw,
+) -> Result<(), RigError> {
+    let ks: Vec<f32> = arcs.iter().map(|a| a.2).collect();
+    let family = LawBins::new(b, &ks, bins, law)?;
+    for &(p, q, k) in arcs {
+        if k > 0.0 {
+            b.add_arc(p, q, family.law(k))?;
+        }
+    }
+    Ok(())
 }

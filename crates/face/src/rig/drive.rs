@@ -196,18 +196,25 @@ impl Face {
         }
         for (e, side) in [(0usize, Side::Right), (1, Side::Left)] {
             let radius = self.map.lid_radius[e];
-            let close = r.eyelid_closure.get(side).clamp(0.0, 1.0) * self.map.lid_close_rad[e];
+            let close = r.eyelid_closure.get(side).clamp(0.0, 1.0);
+            // Distances the margins move mid-lid (cm), as angles about the eyeball centre.
             let raise = m.get(Muscle::LevatorPalpebraeSuperioris, side) * self.map.lid_raise_cm / radius;
             let tighten = m.get(Muscle::OrbicularisOculiPalpebral, side) * self.map.lid_tighten_cm / radius;
             let cheek = m.get(Muscle::OrbicularisOculiOrbital, side) * 0.6 * self.map.lid_tighten_cm / radius;
-            // Upper margin: down to close (positive), up to raise; lower margin rises to meet it.
-            let upper = 0.85 * close - raise + 0.3 * tighten;
-            let lower = -(0.15 * close + tighten + cheek);
-            if let Some(u) = self.map.lid_bodies[e][0] {
-                change.hinge_angles.push((u, upper));
-            }
-            if let Some(l) = self.map.lid_bodies[e][1] {
-                change.hinge_angles.push((l, lower));
+            for lid in self.map.lid_margins.iter().filter(|l| l.eye == e) {
+                // Closing turns the upper margin 85 % and the lower 15 % of the way across its own gap;
+                // raising and tightening fall off towards the corners with the gap.
+                let mut upper = 0.85 * close * lid.gap_rad - raise * lid.profile + 0.3 * tighten * lid.profile;
+                let mut lower = 0.15 * close * lid.gap_rad + (tighten + cheek) * lid.profile;
+                // The margins meet and stop: together they never turn past the gap.
+                let total = upper.max(0.0) + lower;
+                if total > lid.gap_rad && total > 0.0 {
+                    let k = lid.gap_rad / total;
+                    upper = if upper > 0.0 { upper * k } else { upper };
+                    lower *= k;
+                }
+                let angle = if lid.lower { -lower } else { upper };
+                change.hinge_angles.push((lid.body, angle));
             }
         }
         change

@@ -94,24 +94,138 @@ fn jaw_line_y(lm: &[Vec3; 68], x: f32) -> f32 {
 }
 
 /// How much each vertex follows the jaw: 1 on the chin and lower lip, 0 above the mouth and on the neck.
+///
+/// Where the mesh has a mouth opening, the weight near it follows the skin's own distance to the
+/// upper and the lower lip line (so an upper lip that rolls below the mouth line stays with the
+/// skull, and the corners blend); elsewhere it follows the height above the mouth line. Towards the
+/// neck it falls off smoothly below the jaw line.
 pub fn estimate_jaw_weights(positions: &[Vec3], lm: &[Vec3; 68], hinge: &JawHinge) -> Vec<f32> {
+    jaw_weights_with_mouth(positions, lm, hinge, None)
+}
+
+/// [`estimate_jaw_weights`] using the mesh's mouth opening where it has one.
+pub fn estimate_jaw_weights_on_mesh(mesh: &Mesh, lm: &[Vec3; 68], hinge: &JawHinge) -> Vec<f32> {
+    let lips = mouth_distances(mesh, lm);
+    jaw_weights_with_mouth(&mesh.positions, lm, hinge, lips.as_ref())
+}
+
+fn jaw_weights_with_mouth(
+    positions: &[Vec3],
+    lm: &[Vec3; 68],
+    hinge: &JawHinge,
+    lips: Option<&(Vec<f32>, Vec<f32>)>,
+) -> Vec<f32> {
     let s = head_scale(lm);
     let mouth_y = (lm[62].y + lm[66].y) * 0.5;
     let front_z = hinge.centre().z - 0.5 * s;
     let half_mouth = 0.5 * (lm[54].x - lm[48].x).abs();
     positions
         .iter()
-        .map(|p| {
+        .enumerate()
+        .map(|(i, p)| {
             // Between the corners the lips part along the mouth line, so the jaw's edge is sharp there;
             // beyond the corners the cheek blends over a wider band.
             let beyond = smoothstep(0.8 * half_mouth, 1.4 * half_mouth, p.x.abs());
             let band = 0.06 * s + (0.6 - 0.06) * s * beyond;
-            let below_mouth = smoothstep(0.0, band, mouth_y - p.y);
-            let above_jawline = smoothstep(-0.8 * s, 0.4 * s, p.y - jaw_line_y(lm, p.x));
+            let mut below_mouth = smoothstep(0.0, band, mouth_y - p.y);
+            if let Some((up, lo)) = lips {
+                let (du, dl) = (up[i], lo[i]);
+                if du.is_finite() && dl.is_finite() {
+                    let t = du / (du + dl).max(1.0e-6);
+                    let near = 1.0 - smoothstep(1.0 * s, 2.5 * s, du.min(dl));
+                    below_mouth = near * smoothstep(0.3, 0.7, t) + (1.0 - near) * below_mouth;
+                }
+            }
+            let above_jawline = smoothstep(-1.5 * s, 0.5 * s, p.y - jaw_line_y(lm, p.x));
             let in_front = smoothstep(front_z - 0.5 * s, front_z + 1.0 * s, p.z);
             below_mouth * above_jawline * in_front
         })
         .collect()
+}
+
+/// Distances along the skin from the upper and from the lower lip line of the mouth opening (the
+/// boundary loop nearest the inner-lip landmarks, split at the corners), within 3 cm (scaled).
+/// `None` where the mesh has no mouth opening.
+fn mouth_distances(mesh: &Mesh, lm: &[Vec3; 68]) -> Option<(Vec<f32>, Vec<f32>)> {
+    let s = head_scale(lm);
+    let pos = &mesh.positions;
+    let centre = mean(lm, &[60, 61, 62, 63, 64, 65, 66, 67]);
+    let mouth = mesh
+        .boundary_loops()
+        .into_iter()
+        .filter(|l| l.len() >= 6 && l.iter().all(|&v| (v as usize) < pos.len()))
+        .map(|l| {
+            let c = l.iter().map(|&v| pos[v as usize]).sum::<Vec3>() / l.len() as f32;
+            ((c - centre).length(), l)
+        })
+        .filter(|(d, _)| *d < 1.0 * s)
+        .min_by(|a, b| a.0.total_cmp(&b.0))?
+        .1;
+    let nearest = |target: Vec3| {
+        (0..mouth.len()).min_by(|&a, &b| {
+            (pos[mouth[a] as usize] - target)
+                .length()
+                .total_cmp(&(pos[mouth[b] as usize] - target).length())
+        })
+    };
+    let (ia, ib) = (nearest(lm[60])?, nearest(lm[64])?);
+    if ia == ib {
+        return None;
+    }
+    let m = mouth.len();
+    let walk = |from: usize, to: usize| {
+        let mut v = vec![mouth[from]];
+        let mut k = from;
+        while k != to {
+            k = (k + 1) % m;
+            v.push(mouth[k]);
+        }
+        v
+    };
+    let (a, b) = (walk(ia, ib), walk(ib, ia));
+    let avg_y = |v: &[u32]| v.iter().map(|&i| pos[i as usize].y).sum::<f32>() / v.len() as f32;
+    let (upper, lower) = if avg_y(&a) > avg_y(&b) { (a, b) } else { (b, a) };
+    // Corners belong to neither side.
+    let strip = |v: Vec<u32>| v[1..v.len() - 1].to_vec();
+    let (upper, lower) = (strip(upper), strip(lower));
+    if upper.is_empty() || lower.is_empty() {
+        return None;
+    }
+    let mut adj: Vec<Vec<u32>> = vec![Vec::new(); pos.len()];
+    for e in mesh.edges() {
+        if (e[0] as usize) < pos.len() && (e[1] as usize) < pos.len() {
+            adj[e[0] as usize].push(e[1]);
+            adj[e[1] as usize].push(e[0]);
+        }
+    }
+    let limit = 3.0 * s;
+    Some((distances(pos, &adj, &upper, limit), distances(pos, &adj, &lower, limit)))
+}
+
+/// Multi-source distance along edges up to `limit`.
+fn distances(pos: &[Vec3], adj: &[Vec<u32>], sources: &[u32], limit: f32) -> Vec<f32> {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    let mut dist = vec![f32::INFINITY; pos.len()];
+    let mut heap = BinaryHeap::new();
+    for &s in sources {
+        dist[s as usize] = 0.0;
+        heap.push(Reverse((0u32, s)));
+    }
+    while let Some(Reverse((dk, v))) = heap.pop() {
+        let d = f32::from_bits(dk);
+        if d > dist[v as usize] {
+            continue;
+        }
+        for &w in &adj[v as usize] {
+            let nd = d + (pos[v as usize] - pos[w as usize]).length();
+            if nd < dist[w as usize] && nd <= limit {
+                dist[w as usize] = nd;
+                heap.push(Reverse((nd.to_bits(), w)));
+            }
+        }
+    }
+    dist
 }
 
 /// The jaw hinge after anatomy.md section 4: at L0/L16 height, 1 cm behind and 1.75 cm medial of them.
