@@ -51,6 +51,9 @@ struct Args {
     /// Override a rig parameter, `NAME=VALUE` (repeatable; names: see `face::rig::RigConfig::PARAMETERS`).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
+    /// Also write each posed head as `<DIR>/<AUs>.obj` (the head's vertex order).
+    #[arg(long, value_name = "DIR")]
+    obj_dir: Option<PathBuf>,
     /// Also write every measure as JSON.
     #[arg(long, value_name = "OUT")]
     json: Option<PathBuf>,
@@ -140,6 +143,13 @@ fn run(args: &Args) -> Result<()> {
     for set in &sets {
         let reference = references.iter().find(|r| &r.aus == set).map(|r| r.displacement.as_slice());
         let m = measurer.measure(set, reference)?;
+        if let Some(dir) = &args.obj_dir {
+            let (face, ..) = measurer.pose(set)?;
+            let mesh = tension::face::Mesh::new(face.skin_positions(), face.triangles().to_vec());
+            let name = set.to_string().replace('+', "_");
+            tension::face::save_obj(&mesh, &dir.join(format!("{name}.obj")))
+                .with_context(|| format!("writing {}", dir.display()))?;
+        }
         let q = &m.quality;
         let opt = |v: Option<f32>| v.map_or("-".to_string(), |v| format!("{v:.3}"));
         println!(

@@ -546,3 +546,137 @@ pub fn load_references(
     }
     Ok(out)
 }
+
+/// Reads every `<dir>/<name>.obj` whose name is an ARKit-52 blendshape (`mouthSmileLeft`, ...) as a
+/// reference for the AUs that facs maps it to (at full weight), each as a displacement from `neutral`.
+pub fn load_arkit_references(dir: &std::path::Path, neutral: &[Vec3]) -> Result<Vec<Reference>, ReferenceError> {
+    let entries = std::fs::read_dir(dir).map_err(|source| ReferenceError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let mut names: Vec<(String, facs::Blendshape)> = Vec::new();
+    for entry in entries.flatten() {
+        let path = entry.path();
+        if path.extension().and_then(|e| e.to_str()) != Some("obj") {
+            continue;
+        }
+        let Some(stem) = path.file_stem().and_then(|s| s.to_str()) else { continue };
+        if let Ok(shape) = stem.parse::<facs::Blendshape>() {
+            names.push((stem.to_string(), shape));
+        }
+    }
+    names.sort_by(|a, b| a.0.cmp(&b.0));
+    let mut out = Vec::new();
+    for (name, shape) in names {
+        let intensities = facs::aus_from_blendshapes([(shape, 1.0)]);
+        let Ok(aus) = intensities.to_au_set(&facs::IntensityScale::default()) else { continue };
+        if aus.is_empty() {
+            continue;
+        }
+        let mesh = crate::load_obj(&dir.join(format!("{name}.obj"))).map_err(|e| ReferenceError::Shape {
+            name: name.clone(),
+            source: Box::new(e),
+        })?;
+        if mesh.positions.len() != neutral.len() {
+            return Err(ReferenceError::VertexCount {
+                name,
+                got: mesh.positions.len(),
+                expected: neutral.len(),
+            });
+        }
+        out.push(Reference {
+            key: name.clone(),
+            aus,
+            shapes: vec![name],
+            displacement: displacement(neutral, &mesh.positions),
+        });
+    }
+    Ok(out)
+}
+
+/// What a fit did, reference by reference.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct FitReport {
+    /// `(reference key, cosine, amplitude)` before the fit.
+    pub before: Vec<(String, f32, f32)>,
+    /// The same after.
+    pub after: Vec<(String, f32, f32)>,
+    /// Each muscle's force factor, `(snake_case name, factor)`.
+    pub factors: Vec<(String, f32)>,
+}
+
+impl FitReport {
+    /// Mean cosine and amplitude of `before` or `after`.
+    pub fn means(rows: &[(String, f32, f32)]) -> (f32, f32) {
+        let n = rows.len().max(1) as f32;
+        (
+            rows.iter().map(|r| r.1).sum::<f32>() / n,
+            rows.iter().map(|r| r.2).sum::<f32>() / n,
+        )
+    }
+}
+
+/// Fits each muscle's peak force in `layout` by analysis by synthesis: every round poses each
+/// reference's AUs, and every muscle those AUs drive is scaled by the geometric mean (over the
+/// references it takes part in, weighted by its activation) of `1 / amplitude`, damped, so the
+/// simulated displacements reach the references' size. `rig` rigs a head with a layout.
+pub fn fit_forces(
+    layout: &mut crate::rig::MuscleLayout,
+    references: &[Reference],
+    region: &Region,
+    rounds: usize,
+    mut rig: impl FnMut(&crate::rig::MuscleLayout) -> Result<Face, RigError>,
+    mut progress: impl FnMut(&str),
+) -> Result<FitReport, RigError> {
+    use std::collections::BTreeMap;
+    let mut total: BTreeMap<facs::Muscle, f32> = BTreeMap::new();
+    let measure = |face: Face| -> Result<Vec<(String, f32, f32)>, RigError> {
+        let m = Measurer::new(face, region.clone());
+        let mut rows = Vec::new();
+        for r in references {
+            let got = m.measure(&r.aus, Some(&r.displacement))?;
+            rows.push((r.key.clone(), got.cosine.unwrap_or(0.0), got.amplitude.unwrap_or(0.0)));
+        }
+        Ok(rows)
+    };
+    let before = measure(rig(layout)?)?;
+    let mut rows = before.clone();
+    for round in 0..rounds {
+        let face = rig(layout)?;
+        let mut logs: BTreeMap<facs::Muscle, (f32, f32)> = BTreeMap::new();
+        for (r, row) in references.iter().zip(&rows) {
+            if row.2 <= 0.0 {
+                continue;
+            }
+            let (status, _) = face.status_for(&r.aus);
+            for (channel, a) in status.iter() {
+                if a > 0.0 {
+                    let e = logs.entry(channel.muscle).or_insert((0.0, 0.0));
+                    e.0 += a * (-row.2.ln());
+                    e.1 += a;
+                }
+            }
+        }
+        for entry in &mut layout.muscles {
+            if let Some(&(sum, w)) = logs.get(&entry.muscle)
+                && w > 0.0
+            {
+                let f = (0.8 * sum / w).exp().clamp(0.25, 4.0);
+                entry.max_force *= f;
+            }
+        }
+        for (m, &(sum, w)) in &logs {
+            if w > 0.0 {
+                *total.entry(*m).or_insert(1.0) *= (0.8 * sum / w).exp().clamp(0.25, 4.0);
+            }
+        }
+        rows = measure(rig(layout)?)?;
+        let (c, a) = FitReport::means(&rows);
+        progress(&format!("round {}: mean cosine {c:.3}, mean amplitude {a:.3}", round + 1));
+    }
+    Ok(FitReport {
+        before,
+        after: rows,
+        factors: total.into_iter().map(|(m, f)| (m.name().to_string(), f)).collect(),
+    })
+}

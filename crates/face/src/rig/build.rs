@@ -31,6 +31,9 @@ pub struct RigConfig {
     pub tissue_normal: f32,
     /// Limit stretch of tissue arcs.
     pub tissue_limit_stretch: f32,
+    /// How much firmer the tissue that ties skin to the jaw is (the chin and lower lip are bound to
+    /// the mandible; the cheek's fat slides).
+    pub jaw_tissue_factor: f32,
     /// Scales every muscle's `max_force`.
     pub force_scale: f32,
     /// A fiber's heads reach `head_falloff x head_radius_cm` from its insertion, their weight falling
@@ -47,10 +50,11 @@ impl Default for RigConfig {
             skin: SpringLaw::new(1.0, 1.6, 0.35),
             bending: SpringLaw::new(0.3, 1.6, 1.0),
             lid_skin: SpringLaw::new(0.25, 2.5, 0.1),
-            muscle_head: SpringLaw::new(2.0, 1.5, 0.3),
+            muscle_head: SpringLaw::new(30.0, 1.5, 0.3),
             tissue_shear: 0.4,
             tissue_normal: 6.0,
             tissue_limit_stretch: 10.0,
+            jaw_tissue_factor: 3.0,
             force_scale: 8.0,
             head_falloff: 1.75,
             lid_reach_cm: [1.0, 0.6],
@@ -69,6 +73,7 @@ impl RigConfig {
         "muscle_head",
         "tissue_shear",
         "tissue_normal",
+        "jaw_tissue_factor",
         "force_scale",
         "head_falloff",
         "lid_reach_upper",
@@ -90,6 +95,7 @@ impl RigConfig {
             "muscle_head" => self.muscle_head.stiffness = value,
             "tissue_shear" => self.tissue_shear = value,
             "tissue_normal" => self.tissue_normal = value,
+            "jaw_tissue_factor" => self.jaw_tissue_factor = value,
             "force_scale" => self.force_scale = value,
             "head_falloff" if value >= 1.0 => self.head_falloff = value,
             "lid_reach_upper" => self.lid_reach_cm[0] = value,
@@ -114,13 +120,14 @@ pub struct LidMargin {
     pub eye: usize,
     /// Whether it is on the lower lid.
     pub lower: bool,
-    /// Its rigid body.
+    /// Its rigid body: a hinge parallel to x near the eyeball centre, placed so that the turn
+    /// `close_rad` brings the vertex to where the two margins meet (85 % of the way down from the
+    /// upper margin at its x): every vertex closes on the head's own eye contour.
     pub body: u32,
-    /// Angle between it and the opposite margin at the same x, radians: closing turns the upper
-    /// and lower margins towards each other by this much in all.
-    pub gap_rad: f32,
-    /// `gap_rad` over the eye's widest gap: 1 mid-lid, 0 at the corners.
-    pub profile: f32,
+    /// The signed hinge angle that closes the eye (positive turns the upper margin down).
+    pub close_rad: f32,
+    /// How far the vertex travels when the eye closes, cm.
+    pub travel_cm: f32,
 }
 
 /// Where the pieces of a face are in its net.
@@ -135,8 +142,8 @@ pub struct RigMap {
     /// The lid margins: every margin vertex turns on its own hinge about its eyeball's centre, so
     /// each closes by the angle that meets the opposite margin (the head's own eye contour).
     pub lid_margins: Vec<LidMargin>,
-    /// Radius from the eyeball centre to the lid margin, per eye, cm.
-    pub lid_radius: [f32; 2],
+    /// How far mid-lid the [upper, lower] margin of the [right, left] eye travels to close, cm.
+    pub lid_travel_cm: [[f32; 2]; 2],
     /// The head's scale (biocular width / 9.6 cm).
     pub scale: f32,
     /// Muscle fibers for drawing: (muscle point, anchor point) pairs.
@@ -189,8 +196,11 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         .ok_or(RigError::Landmarks("a landmark vertex is out of range".into()))?;
     let scale = estimate::head_scale(&lm);
     let layout_scale = (lm[layout.scale.from] - lm[layout.scale.to]).length() / layout.scale.reference_cm;
-    let mut nrm = vec![Vec3::ZERO; n];
-    compute_normals(pos, &mesh.triangles, &mut nrm);
+    let mut raw_nrm = vec![Vec3::ZERO; n];
+    compute_normals(pos, &mesh.triangles, &mut raw_nrm);
+    // The bone lies under the skin along a normal smoothed over half a centimetre, so creases, the
+    // mouth corners and a lip that rolls inwards do not send their bone points the wrong way.
+    let nrm = smooth_normals(pos, &raw_nrm, NORMAL_SMOOTHING_CM * scale);
     let depth: Vec<f32> = match input.tissue_depth_cm {
         Some(d) if d.len() == n => d.to_vec(),
         Some(d) => {
@@ -207,6 +217,19 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         )));
     }
     let hinge = input.jaw_hinge.unwrap_or_else(|| estimate::estimate_jaw_hinge(&lm));
+    // Skin that faces into the head (the inside of a lip roll, a mouth corner's crease) has no bone
+    // under its own normal: its bone lies towards the head's centre, and it gets no floor.
+    let mut nrm = nrm;
+    let faces_in: Vec<bool> = (0..n)
+        .map(|i| {
+            let outward = (pos[i] - hinge.centre()).normalize_or(Vec3::Z);
+            let inward = nrm[i].dot(outward) < 0.0 || raw_nrm[i].dot(nrm[i]) < 0.0;
+            if inward {
+                nrm[i] = outward;
+            }
+            inward
+        })
+        .collect();
     let jaw_w: Vec<f32> = match input.jaw_weights {
         Some(w) if w.len() == n => w.to_vec(),
         Some(w) => {
@@ -219,8 +242,9 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     };
     let lids = match input.lids {
         Some(l) => Some(l.clone()),
-        // The eye openings' own contours where the mesh has them, else paths through the landmarks.
-        None => estimate::find_lids(mesh, &lm).or_else(|| estimate::lids_through_landmarks(mesh, input.landmarks)),
+        // The visible margins: the skin's own paths through the eye landmarks (an opening's boundary
+        // may lie deeper, where the lid turns in against the eyeball); the opening where no path exists.
+        None => estimate::lids_through_landmarks(mesh, input.landmarks).or_else(|| estimate::find_lids(mesh, &lm)),
     };
     if let Some(l) = &lids
         && let Some(v) = l
@@ -252,6 +276,51 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             }
         }
     }
+
+    // The lid's inner rim: skin between the visible margin and the opening's own boundary (where the
+    // lid turns in against the eyeball) is part of the margin and turns with its nearest vertex.
+    let mut rim_of: Vec<Vec<u32>> = vec![Vec::new(); margins.len()];
+    if !margins.is_empty() {
+        let mut adj: Vec<Vec<u32>> = vec![Vec::new(); n];
+        for e in mesh.edges() {
+            adj[e[0] as usize].push(e[1]);
+            adj[e[1] as usize].push(e[0]);
+        }
+        let holes = estimate::find_lids(mesh, &lm);
+        let mut flooded = vec![false; n];
+        let mut stack: Vec<u32> = holes
+            .iter()
+            .flatten()
+            .flat_map(|e| e.upper.iter().chain(&e.lower).copied())
+            .filter(|&v| !kinematic[v as usize] && lid_area[v as usize])
+            .collect();
+        while let Some(v) = stack.pop() {
+            if std::mem::replace(&mut flooded[v as usize], true) {
+                continue;
+            }
+            for &w in &adj[v as usize] {
+                if !flooded[w as usize] && !kinematic[w as usize] && lid_area[w as usize] {
+                    stack.push(w);
+                }
+            }
+        }
+        let sources: Vec<(u32, usize)> = margins.iter().enumerate().map(|(k, m)| (m.vertex, k)).collect();
+        let inside: Vec<bool> = (0..n).map(|i| flooded[i] || kinematic[i]).collect();
+        let (dist, from) = geodesic(pos, &adj, &sources, f32::INFINITY, &inside);
+        for i in 0..n {
+            if flooded[i] && dist[i].is_finite() {
+                kinematic[i] = true;
+                rim_of[from[i]].push(i as u32);
+            }
+        }
+    }
+
+    // The mouth corners' skin is folded at rest and unfolds as the mouth opens: it takes the soft,
+    // extensible law of the lids.
+    let commissure: Vec<bool> = pos
+        .iter()
+        .map(|p| [48usize, 54, 60, 64].iter().any(|&k| (*p - lm[k]).length() < 0.8 * scale))
+        .collect();
 
     let mut b = NetBuilder::new();
     let skin_law = b.add_law(cfg.skin)?;
@@ -287,7 +356,8 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         if both_fixed(a, c) || pos[a as usize] == pos[c as usize] {
             continue;
         }
-        let law = if lid_area[a as usize] || lid_area[c as usize] {
+        let soft = |v: u32| lid_area[v as usize] || commissure[v as usize];
+        let law = if soft(a) || soft(c) {
             lid_law
         } else {
             skin_law
@@ -362,12 +432,20 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             }
             let k_slant = if s_h > 1.0e-6 { 2.0 * kt / s_h } else { 0.0 };
             let k_straight = (kn - k_slant * s_d).max(0.2 * kn);
-            tissue_arcs.push((i as u32, point, w * k_straight));
+            let firm = if slot == JAW { cfg.jaw_tissue_factor } else { 1.0 };
+            tissue_arcs.push((i as u32, point, firm * w * k_straight));
             for q in slanted {
-                tissue_arcs.push((i as u32, q, w * k_slant));
+                tissue_arcs.push((i as u32, q, firm * w * k_slant));
             }
         }
-        if let Some(&(_, _, point)) = attach[i].first() {
+        // The floor is the plane of the bone under the point, turning with its body. Where the skin
+        // blends between bodies (the jaw's edge, the lids over the eyeball) no single plane is under
+        // it, and in a crease or a rolled lip the surface faces away from its bone: no floor there,
+        // the skin around carries it.
+        if let Some(&(_, w, point)) = attach[i].first()
+            && w >= FLOOR_MIN_WEIGHT
+            && !faces_in[i]
+        {
             b.set_floor(i as u32, point, nrm_i)?;
         }
     }
@@ -402,6 +480,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
                 jaw_w: &jaw_w,
                 eligible: &eligible,
                 area: &area,
+                ring: &ring,
                 bone_start,
             };
             let (fibers, head_k) = build_entry(&mut b, entry, mirror, &lm, layout_scale, &surface, cfg, &mut jaw_points)?;
@@ -472,7 +551,9 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         Some(b.add_rigid_body(
             "jaw",
             Hinge {
-                pivot: hinge.centre(),
+                // The mandible opens about a centre 3.24 cm below the condyles (anatomy.md section 4,
+                // Mehl 2025): rotation plus the condyles' slide down the eminence, as one turn.
+                pivot: hinge.centre() - Vec3::Y * (JAW_ROTATION_DROP_CM * scale),
                 axis: hinge.axis(),
                 angle_rad: 0.0,
             },
@@ -480,21 +561,15 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         )?)
     };
 
-    let mut lid_radius = [1.2 * scale; 2];
-    for (e, r) in lid_radius.iter_mut().enumerate() {
-        let c = eye_centres[e];
-        let near: Vec<f32> = margins
-            .iter()
-            .filter(|m| m.eye == e)
-            .map(|m| (pos[m.vertex as usize] - c).length())
-            .collect();
-        if !near.is_empty() {
-            *r = (near.iter().sum::<f32>() / near.len() as f32).max(0.3 * scale);
-        }
+    let mut lid_travel_cm = [[0.0f32; 2]; 2];
+    for m in &margins {
+        let t = &mut lid_travel_cm[m.eye][m.lower as usize];
+        *t = t.max(m.travel_cm);
     }
     let mut lid_margins = Vec::with_capacity(margins.len());
     for (k, m) in margins.iter().enumerate() {
         let mut points = vec![m.vertex];
+        points.append(&mut rim_of[k]);
         points.append(&mut body_points[FIRST_MARGIN + k]);
         let name = format!(
             "{}_lid.{}.{}",
@@ -505,7 +580,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         let body = b.add_rigid_body(
             &name,
             Hinge {
-                pivot: eye_centres[m.eye],
+                pivot: m.pivot,
                 axis: Vec3::X,
                 angle_rad: 0.0,
             },
@@ -515,8 +590,8 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             eye: m.eye,
             lower: m.lower,
             body,
-            gap_rad: m.gap_rad,
-            profile: m.profile,
+            close_rad: m.close_rad,
+            travel_cm: m.travel_cm,
         });
     }
     let net = b.build()?;
@@ -527,7 +602,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             muscles,
             jaw_body,
             lid_margins,
-            lid_radius,
+            lid_travel_cm,
             scale,
             fibers: fibers_out,
             jaw_max_rad: layout.jaw.max_open_deg.to_radians(),
@@ -545,6 +620,7 @@ struct Surface<'a> {
     jaw_w: &'a [f32],
     eligible: &'a [bool],
     area: &'a [f32],
+    ring: &'a [Vec<u32>],
     bone_start: u32,
 }
 
@@ -587,9 +663,9 @@ fn build_entry(
         let v = surface_vertex(pos, nrm, surf.eligible, skin_at).ok_or_else(no_surface)? as usize;
         let mut heads = Vec::new();
         let mut ks = Vec::new();
-        for i in 0..pos.len() {
-            let d = (pos[i] - pos[v]).length();
-            // Only skin on the same side of the surface (not the lip or lid across an opening).
+        // Heads spread along the skin (not across the mouth or an eye to the other lip).
+        let (dist, _) = geodesic(pos, surf.ring, &[(v as u32, 0)], reach, surf.eligible);
+        for (i, &d) in dist.iter().enumerate() {
             if !surf.eligible[i] || d >= reach || nrm[i].dot(nrm[v]) < 0.3 {
                 continue;
             }
@@ -652,11 +728,54 @@ fn build_entry(
     Ok((fibers, head_k))
 }
 
+/// How far below the condyles the mandible's full-opening centre of rotation lies, cm (adult mean).
+const JAW_ROTATION_DROP_CM: f32 = 3.24;
+
+/// Radius over which the rig smooths the skin's normals, cm at the reference scale.
+const NORMAL_SMOOTHING_CM: f32 = 0.8;
+
+/// Normals averaged over a ball of radius `r`, weighted `(1 - d^2 / r^2)^2`; a vertex whose
+/// neighbourhood's normals cancel out (both faces of an ear's rim) keeps its own.
+fn smooth_normals(pos: &[Vec3], nrm: &[Vec3], r: f32) -> Vec<Vec3> {
+    use std::collections::HashMap;
+    let cell = |p: Vec3| ((p / r).floor()).as_ivec3();
+    let mut grid: HashMap<glam::IVec3, Vec<u32>> = HashMap::new();
+    for (i, p) in pos.iter().enumerate() {
+        grid.entry(cell(*p)).or_default().push(i as u32);
+    }
+    let r2 = r * r;
+    pos.iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let c = cell(*p);
+            let (mut sum, mut total) = (Vec3::ZERO, 0.0f32);
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for dz in -1..=1 {
+                        let Some(ids) = grid.get(&(c + glam::IVec3::new(dx, dy, dz))) else { continue };
+                        for &j in ids {
+                            let d2 = (pos[j as usize] - *p).length_squared();
+                            if d2 < r2 {
+                                let w = (1.0 - d2 / r2).powi(2);
+                                sum += nrm[j as usize] * w;
+                                total += w;
+                            }
+                        }
+                    }
+                }
+            }
+            if sum.length() > 0.3 * total { sum.normalize() } else { nrm[i] }
+        })
+        .collect()
+}
+
 /// Attachment slots: the skull (fixed), the jaw, and the [upper, lower] lid of each eye.
 const SKULL: usize = 0;
 const JAW: usize = 1;
 /// Slot of the first lid margin vertex (one slot per margin vertex follows).
 const FIRST_MARGIN: usize = 2;
+/// A skin point has a bone floor only where one body holds at least this share of it.
+const FLOOR_MIN_WEIGHT: f32 = 0.9;
 /// Attachments lighter than this are dropped (the rest renormalised).
 const ATTACH_MIN: f32 = 0.02;
 /// Laws the tissue arcs and the head arcs share out (log-spaced stiffness bins); with the skin,
@@ -670,54 +789,74 @@ struct MarginVertex {
     eye: usize,
     lower: bool,
     vertex: u32,
-    gap_rad: f32,
+    pivot: Vec3,
+    close_rad: f32,
+    travel_cm: f32,
     profile: f32,
 }
 
-/// The margin vertices of both eyes (corners excluded: they stay), each with the angle about the
-/// eyeball centre between it and the opposite margin at its x.
+/// The margin vertices of both eyes (corners excluded: they stay). Each closes by turning about its
+/// own axis parallel to x, near the eyeball centre, to the point where the margins meet at its x.
 fn lid_margins(pos: &[Vec3], lids: &Option<[crate::EyeLids; 2]>, centres: &[Vec3; 2]) -> Vec<MarginVertex> {
     let Some(lids) = lids else { return Vec::new() };
     let mut out = Vec::new();
     for (e, eye) in lids.iter().enumerate() {
         let c = centres[e];
-        let angle = |v: u32| {
-            let d = pos[v as usize] - c;
-            d.y.atan2(d.z)
-        };
-        // Angle of a margin (sorted by x) at `x`, linearly interpolated.
-        let at = |margin: &[u32], x: f32| -> Option<f32> {
-            let xs: Vec<(f32, f32)> = margin.iter().map(|&v| (pos[v as usize].x, angle(v))).collect();
-            let (first, last) = (xs.first()?, xs.last()?);
-            if x <= first.0 {
-                return Some(first.1);
+        // Position of a margin (sorted by x) at `x`, linearly interpolated.
+        let at = |margin: &[u32], x: f32| -> Option<Vec3> {
+            let ps: Vec<Vec3> = margin.iter().map(|&v| pos[v as usize]).collect();
+            let (first, last) = (*ps.first()?, *ps.last()?);
+            if x <= first.x {
+                return Some(first);
             }
-            for w in xs.windows(2) {
-                if x <= w[1].0 {
-                    let t = (x - w[0].0) / (w[1].0 - w[0].0).max(1.0e-6);
-                    return Some(w[0].1 + (w[1].1 - w[0].1) * t);
+            for w in ps.windows(2) {
+                if x <= w[1].x {
+                    let t = (x - w[0].x) / (w[1].x - w[0].x).max(1.0e-6);
+                    return Some(w[0].lerp(w[1], t));
                 }
             }
-            Some(last.1)
+            Some(last)
         };
         let inner = |v: &Vec<u32>| if v.len() > 2 { v[1..v.len() - 1].to_vec() } else { Vec::new() };
         let mut eye_out = Vec::new();
         for (lower, margin, other) in [(false, &eye.upper, &eye.lower), (true, &eye.lower, &eye.upper)] {
             for v in inner(margin) {
-                let Some(a_other) = at(other, pos[v as usize].x) else { continue };
-                let gap = if lower { a_other - angle(v) } else { angle(v) - a_other };
+                let p = pos[v as usize];
+                let Some(q) = at(other, p.x) else { continue };
+                // Where the margins meet: 85 % of the way down from the upper one.
+                let meet = if lower { q.lerp(p, 0.85) } else { p.lerp(q, 0.85) };
+                let (start, target) = (glam::Vec2::new(p.y, p.z), glam::Vec2::new(meet.y, meet.z));
+                let chord = target - start;
+                if chord.length() < 1.0e-5 {
+                    continue;
+                }
+                // The pivot in the y-z plane: on the chord's bisector, nearest the eyeball centre.
+                let mid = (start + target) * 0.5;
+                let dir = glam::Vec2::new(-chord.y, chord.x).normalize();
+                let centre = glam::Vec2::new(c.y, c.z);
+                let pivot = mid + dir * (centre - mid).dot(dir);
+                let (a, b) = (start - pivot, target - pivot);
+                let close = (a.x * b.y - a.y * b.x).atan2(a.dot(b));
                 eye_out.push(MarginVertex {
                     eye: e,
                     lower,
                     vertex: v,
-                    gap_rad: gap.max(0.0),
+                    pivot: Vec3::new(c.x, pivot.x, pivot.y),
+                    close_rad: close,
+                    travel_cm: chord.length(),
                     profile: 0.0,
                 });
             }
         }
-        let widest = eye_out.iter().map(|m| m.gap_rad).fold(0.0f32, f32::max);
-        for m in &mut eye_out {
-            m.profile = if widest > 0.0 { m.gap_rad / widest } else { 0.0 };
+        for lower in [false, true] {
+            let widest = eye_out
+                .iter()
+                .filter(|m| m.lower == lower)
+                .map(|m| m.travel_cm)
+                .fold(0.0f32, f32::max);
+            for m in eye_out.iter_mut().filter(|m| m.lower == lower) {
+                m.profile = if widest > 0.0 { m.travel_cm / widest } else { 0.0 };
+            }
         }
         out.extend(eye_out);
     }

@@ -195,26 +195,20 @@ impl Face {
                 .push((jaw, r.jaw_open.clamp(0.0, 1.0) * self.map.jaw_max_rad));
         }
         for (e, side) in [(0usize, Side::Right), (1, Side::Left)] {
-            let radius = self.map.lid_radius[e];
             let close = r.eyelid_closure.get(side).clamp(0.0, 1.0);
-            // Distances the margins move mid-lid (cm), as angles about the eyeball centre.
-            let raise = m.get(Muscle::LevatorPalpebraeSuperioris, side) * self.map.lid_raise_cm / radius;
-            let tighten = m.get(Muscle::OrbicularisOculiPalpebral, side) * self.map.lid_tighten_cm / radius;
-            let cheek = m.get(Muscle::OrbicularisOculiOrbital, side) * 0.6 * self.map.lid_tighten_cm / radius;
+            let [up_cm, lo_cm] = self.map.lid_travel_cm[e];
+            let frac = |cm: f32, travel: f32| if travel > 0.0 { cm / travel } else { 0.0 };
+            // Raising lifts the upper margin, tightening lifts the lower one (and the upper a little),
+            // the orbital part raises the cheek under the lower lid: distances mid-lid, as fractions of
+            // each margin's closing travel. At 1 both margins meet; neither goes past.
+            let raise = frac(m.get(Muscle::LevatorPalpebraeSuperioris, side) * self.map.lid_raise_cm, up_cm);
+            let tighten = m.get(Muscle::OrbicularisOculiPalpebral, side) * self.map.lid_tighten_cm;
+            let cheek = m.get(Muscle::OrbicularisOculiOrbital, side) * 0.6 * self.map.lid_tighten_cm;
+            let upper = (close - raise + frac(0.3 * tighten, up_cm)).min(1.0);
+            let lower = (close + frac(tighten + cheek, lo_cm)).clamp(0.0, 1.0);
             for lid in self.map.lid_margins.iter().filter(|l| l.eye == e) {
-                // Closing turns the upper margin 85 % and the lower 15 % of the way across its own gap;
-                // raising and tightening fall off towards the corners with the gap.
-                let mut upper = 0.85 * close * lid.gap_rad - raise * lid.profile + 0.3 * tighten * lid.profile;
-                let mut lower = 0.15 * close * lid.gap_rad + (tighten + cheek) * lid.profile;
-                // The margins meet and stop: together they never turn past the gap.
-                let total = upper.max(0.0) + lower;
-                if total > lid.gap_rad && total > 0.0 {
-                    let k = lid.gap_rad / total;
-                    upper = if upper > 0.0 { upper * k } else { upper };
-                    lower *= k;
-                }
-                let angle = if lid.lower { -lower } else { upper };
-                change.hinge_angles.push((lid.body, angle));
+                let f = if lid.lower { lower } else { upper };
+                change.hinge_angles.push((lid.body, f * lid.close_rad));
             }
         }
         change

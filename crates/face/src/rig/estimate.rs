@@ -126,17 +126,20 @@ fn jaw_weights_with_mouth(
             // Between the corners the lips part along the mouth line, so the jaw's edge is sharp there;
             // beyond the corners the cheek blends over a wider band.
             let beyond = smoothstep(0.8 * half_mouth, 1.4 * half_mouth, p.x.abs());
-            let band = 0.06 * s + (0.6 - 0.06) * s * beyond;
+            let band = 0.06 * s + (1.8 - 0.06) * s * beyond;
             let mut below_mouth = smoothstep(0.0, band, mouth_y - p.y);
             if let Some((up, lo)) = lips {
                 let (du, dl) = (up[i], lo[i]);
                 if du.is_finite() && dl.is_finite() {
-                    let t = du / (du + dl).max(1.0e-6);
+                    // Regularised so the corners, where both distances vanish, blend smoothly.
+                    let eps = 0.4 * s;
+                    let t = (du + eps) / (du + dl + 2.0 * eps);
                     let near = 1.0 - smoothstep(1.0 * s, 2.5 * s, du.min(dl));
                     below_mouth = near * smoothstep(0.3, 0.7, t) + (1.0 - near) * below_mouth;
                 }
             }
-            let above_jawline = smoothstep(-1.5 * s, 0.5 * s, p.y - jaw_line_y(lm, p.x));
+            // The jaw line itself is on the mandible's border; the skin under it falls off into the neck.
+            let above_jawline = smoothstep(-1.5 * s, -0.2 * s, p.y - jaw_line_y(lm, p.x));
             let in_front = smoothstep(front_z - 0.5 * s, front_z + 1.0 * s, p.z);
             below_mouth * above_jawline * in_front
         })
