@@ -15,6 +15,13 @@ use crate::render_face::{FacePose, FaceStyle, View};
 /// Vertex count of the default head used for animation (about 7k: fast to solve and bake).
 pub const DEFAULT_RESOLUTION: usize = 7_000;
 
+/// Most frames an animation may have (the `--frames` limit too): a timeline that would sample
+/// more is refused before any work.
+pub const MAX_FRAMES: usize = 100_000;
+
+/// Largest timeline file (JSON or OpenFace CSV) read, bytes.
+pub const MAX_TIMELINE_FILE_BYTES: u64 = 256 << 20;
+
 /// Frames to solve: their times (s) and AU intensities.
 #[derive(Clone, Debug, Default)]
 pub struct FramePlan {
@@ -57,27 +64,63 @@ impl FramePlan {
         plan
     }
 
-    /// A timeline sampled at `fps` from 0 to its end (at most `max_frames` frames).
-    pub fn timeline(timeline: &Timeline, scale: &IntensityScale, fps: f64, max_frames: Option<usize>) -> FramePlan {
+    /// A timeline sampled at `fps` from 0 to its end, at most `max_frames` frames.
+    ///
+    /// Without `max_frames` a timeline longer than [`MAX_FRAMES`] frames at `fps` is an
+    /// [`AnimateError::FrameLimit`], decided before any frame is sampled; with it, the first
+    /// `max_frames` frames are sampled however long the timeline (an end at 1e308 s included).
+    pub fn timeline(
+        timeline: &Timeline,
+        scale: &IntensityScale,
+        fps: f64,
+        max_frames: Option<usize>,
+    ) -> Result<FramePlan, AnimateError> {
+        if !(fps.is_finite() && fps > 0.0) {
+            return Err(AnimateError::FrameLimit(format!(
+                "{fps} frames per second is not a frame rate"
+            )));
+        }
+        let duration = timeline.duration();
+        // Frames 0, 1/fps, ... up to the end: floor(duration * fps) + 1 (infinite for an end past f64).
+        let whole = (duration * fps).floor() + 1.0;
+        let count = match max_frames {
+            Some(m) if !(whole.is_finite() && whole <= m as f64) => m,
+            _ if whole.is_finite() && whole <= MAX_FRAMES as f64 => whole as usize,
+            Some(m) => m,
+            None => {
+                return Err(AnimateError::FrameLimit(format!(
+                    "the timeline ends at {duration} s: at {fps} frames/s that is {whole:.0} frames, more than the limit \
+                     of {MAX_FRAMES}; give --frames N (at most {MAX_FRAMES}) or a lower --fps"
+                )));
+            }
+        };
         let mut plan = FramePlan::default();
-        for t in timeline.frame_times(fps).take(max_frames.unwrap_or(usize::MAX)) {
+        for k in 0..count {
+            let t = k as f64 / fps;
             plan.times.push(t);
             plan.intensities.push(timeline.sample(t, scale));
         }
-        plan
+        Ok(plan)
     }
 }
 
 /// Parses FACS notation or an emotion name (`R1+2B+4C`, `surprise`).
 pub fn parse_aus(notation: &str) -> Result<AuSet, AnimateError> {
-    AuSet::parse(notation).map_err(|e| AnimateError::Facs(format!("--aus `{notation}`: {e}")))
+    AuSet::parse(notation).map_err(|e| AnimateError::Facs(format!("--aus `{}`: {e}", facs::error::clip(notation))))
 }
 
 /// Reads a timeline: an OpenFace CSV (by a `.csv` extension or a first line starting `frame`)
 /// or the facs JSON timeline.
 pub fn load_timeline(path: &Path, scale: &IntensityScale) -> Result<Timeline, AnimateError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| AnimateError::Facs(format!("cannot read timeline {}: {e}", path.display())))?;
+    let bytes = face::import::read_regular_file(path, MAX_TIMELINE_FILE_BYTES)
+        .map_err(|e| AnimateError::Facs(format!("timeline: {e}")))?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        AnimateError::Facs(format!(
+            "{}: not UTF-8 text (at byte {})",
+            path.display(),
+            e.utf8_error().valid_up_to()
+        ))
+    })?;
     let is_csv = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"))
         || text.trim_start().to_ascii_lowercase().starts_with("frame");
     if is_csv {

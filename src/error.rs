@@ -24,6 +24,12 @@ pub enum AnimateError {
     /// Bad FACS input (notation, timeline, OpenFace CSV).
     #[error("{0}")]
     Facs(String),
+    /// An animation would have more frames than [`crate::animation::MAX_FRAMES`], or no rate.
+    #[error("{0}")]
+    FrameLimit(String),
+    /// An output path is unusable or would overwrite an input; checked before any work.
+    #[error("{0}")]
+    Output(String),
     /// A file could not be written.
     #[error("cannot write {path}: {message}")]
     Write {

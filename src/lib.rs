@@ -13,7 +13,8 @@
 //! [`render_face`] (drawing a [`Face`]), [`pipeline`] (solve, render and encode overlapped on
 //! three threads), [`animation`] (AU ramps and timelines as per-frame intensities), [`fig4`] (the
 //! paper's Fig. 4 series), [`bake`] (morph targets and the glTF for other engines), [`sheet`]
-//! (labelled contact sheets) and [`font`] (the built-in bitmap font of the labels).
+//! (labelled contact sheets), [`font`] (the built-in bitmap font of the labels) and [`output`] (a
+//! run's outputs checked first, staged, and swapped in whole).
 
 pub use facs;
 pub use tension_core as core;
@@ -27,6 +28,7 @@ pub mod bake;
 pub mod error;
 pub mod fig4;
 pub mod font;
+pub mod output;
 pub mod pipeline;
 pub mod render_face;
 pub mod sheet;

@@ -6,6 +6,7 @@
 //! OpenFace CSV. Frames go to `--out` as `frame_0000.png`, ... plus `landmarks2d.json`; a contact
 //! sheet, a glTF with morph targets, OBJs per frame and the muscle status CSV on request.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -20,6 +21,7 @@ use tension::face::export::gltf::{GltfScene, MorphTarget, WeightsAnimation, save
 use tension::face::rig::{MuscleLayout, RigConfig, RigInput};
 use tension::face::{Face, Mesh};
 use tension::facs::{IntensityScale, MuscleTable, RigidStatus, muscle_status_csv_header};
+use tension::output::OutputSet;
 use tension::pipeline::{FrameOutputs, export_frames, landmarks_json, write_atomic};
 use tension::render::RenderConfig;
 use tension::sheet::{SheetLayout, contact_sheet};
@@ -176,23 +178,23 @@ struct Size {
 fn parse_size(s: &str) -> Result<Size, String> {
     let (w, h) = s
         .split_once(['x', 'X'])
-        .ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT (e.g. 512x512)"))?;
+        .ok_or_else(|| format!("`{}` is not WIDTHxHEIGHT (e.g. 512x512)", clip(s)))?;
     let n = |v: &str| {
         v.trim()
             .parse::<u32>()
-            .map_err(|_| format!("`{s}` is not WIDTHxHEIGHT (e.g. 512x512)"))
+            .map_err(|_| format!("`{}` is not WIDTHxHEIGHT (e.g. 512x512)", clip(s)))
     };
     let (width, height) = (n(w)?, n(h)?);
     if width == 0 || height == 0 || width > 8192 || height > 8192 {
-        return Err(format!("`{s}`: width and height must be 1 to 8192 pixels"));
+        return Err(format!("`{}`: width and height must be 1 to 8192 pixels", clip(s)));
     }
     Ok(Size { width, height })
 }
 
 fn parse_fps(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
-        Ok(f) if f.is_finite() && f > 0.0 && f <= 1000.0 => Ok(f),
-        _ => Err(format!("`{s}` is not a frame rate in (0, 1000]")),
+        Ok(f) if f.is_finite() && (0.01..=1000.0).contains(&f) => Ok(f),
+        _ => Err(format!("`{}` is not a frame rate in [0.01, 1000]", clip(s))),
     }
 }
 
@@ -201,10 +203,87 @@ fn main() -> ExitCode {
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("animate: error: {e:#}");
+            eprintln!("animate: error: {}", message(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// The error and its causes on one line, each said once (typed errors that already print
+/// their source are not followed by it again), long words clipped.
+fn message(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let s = cause.to_string();
+        if s.is_empty() || text.contains(&s) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&s);
+    }
+    tension::face::error::clip_words(&text)
+}
+
+/// Progress as plain lines, at most one every few seconds, where stderr is not a terminal
+/// (a log file or CI), so a long load, rig or bake is never silent.
+#[derive(Debug)]
+struct PlainLines {
+    last: std::sync::Mutex<Option<(Instant, String)>>,
+}
+
+impl indicatif::TermLike for PlainLines {
+    fn width(&self) -> u16 {
+        100
+    }
+    fn move_cursor_up(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_down(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_right(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn move_cursor_left(&self, _: usize) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn write_line(&self, s: &str) -> std::io::Result<()> {
+        let line = s.trim();
+        if line.is_empty() {
+            return Ok(());
+        }
+        let mut last = self.last.lock().unwrap_or_else(|p| p.into_inner());
+        let due = last
+            .as_ref()
+            .is_none_or(|(at, text)| at.elapsed().as_secs_f64() >= 5.0 && text != line);
+        if due {
+            eprintln!("{line}");
+            *last = Some((Instant::now(), line.to_string()));
+        }
+        Ok(())
+    }
+    fn write_str(&self, s: &str) -> std::io::Result<()> {
+        self.write_line(s)
+    }
+    fn clear_line(&self) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn flush(&self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// A line of progress on stderr unless `--quiet`.
+fn say(args: &Args, line: impl std::fmt::Display) {
+    if !args.quiet {
+        eprintln!("{line}");
+    }
+}
+
+fn clip(s: &str) -> String {
+    tension::face::error::clip(s)
 }
 
 /// A head ready to animate: the rigged face, what it draws with, and its mesh (for OBJ and glTF).
@@ -215,69 +294,105 @@ struct Head {
     eyes: Vec<(String, Mesh, Vec<[f32; 3]>)>,
 }
 
-fn load_face(args: &Args, backend: tension::core::Backend) -> Result<Head> {
-    let solver = tension::core::SolverConfig {
-        backend,
-        ..Face::default_solver_config()
+/// The head and layout as read and checked, before anything is rigged (or a GPU probed).
+enum Loaded {
+    Generated(Box<tension::face::GeneratedHead>, MuscleLayout),
+    Imported(tension::face::Mesh, tension::face::Landmarks68, MuscleLayout),
+}
+
+fn load_inputs(args: &Args) -> Result<Loaded> {
+    let layout = match &args.layout {
+        Some(l) => MuscleLayout::load(l).with_context(|| format!("muscle layout {}", l.display()))?,
+        None => MuscleLayout::default_layout()?,
     };
     if args.face == "default" {
         if args.landmarks.is_some() {
             bail!("--landmarks is for an imported head (--face MESH); the default head knows its own");
         }
         let head = tension::face::generate_head(&tension::face::HeadParams::default(), args.resolution)?;
-        let layout = match &args.layout {
-            Some(l) => MuscleLayout::load(l).with_context(|| format!("muscle layout {}", l.display()))?,
-            None => MuscleLayout::default_layout()?,
-        };
-        let mut face = Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), solver)?;
-        face.set_increments(args.increments.unwrap_or(4));
-        let eyes = head
-            .eyes
-            .iter()
-            .zip(["eye_right", "eye_left"])
-            .map(|(e, n)| (n.to_string(), e.mesh.clone(), e.colors.clone()))
-            .collect();
-        Ok(Head {
-            assets: FaceAssets::from_generated(&head),
-            mesh: head.mesh,
-            face,
-            eyes,
-        })
-    } else {
-        let path = Path::new(&args.face);
-        let imported = tension::face::load_head(path, args.landmarks.as_deref())?;
-        let Some(landmarks) = imported.landmarks else {
-            bail!(
-                "{} has no 68 landmarks: give them with --landmarks FILE (JSON)",
-                path.display()
-            );
-        };
-        let layout = match &args.layout {
-            Some(l) => MuscleLayout::load(l).with_context(|| format!("muscle layout {}", l.display()))?,
-            None => MuscleLayout::default_layout()?,
-        };
-        let mut face = Face::new(
-            RigInput::new(&imported.mesh, &landmarks),
-            &layout,
-            &RigConfig::default(),
-            solver,
-        )
-        .with_context(|| format!("rigging {}", path.display()))?;
-        face.set_increments(args.increments.unwrap_or(4));
-        Ok(Head {
-            face,
-            assets: FaceAssets::default(),
-            mesh: imported.mesh,
-            eyes: Vec::new(),
-        })
+        return Ok(Loaded::Generated(Box::new(head), layout));
     }
+    let path = Path::new(&args.face);
+    let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+    say(
+        args,
+        format!("loading {} ({:.1} MB)", path.display(), size as f64 / 1e6),
+    );
+    let t = Instant::now();
+    let imported = tension::face::load_head(path, args.landmarks.as_deref())?;
+    let Some(landmarks) = imported.landmarks else {
+        bail!(
+            "{} has no 68 landmarks: give them with --landmarks FILE (JSON)",
+            path.display()
+        );
+    };
+    say(
+        args,
+        format!(
+            "loaded {} vertices, {} triangles in {:.1} s",
+            imported.mesh.vertex_count(),
+            imported.mesh.triangle_count(),
+            t.elapsed().as_secs_f64()
+        ),
+    );
+    Ok(Loaded::Imported(imported.mesh, landmarks, layout))
+}
+
+fn rig(args: &Args, loaded: Loaded, backend: tension::core::Backend) -> Result<Head> {
+    let solver = tension::core::SolverConfig {
+        backend,
+        ..Face::default_solver_config()
+    };
+    let t = Instant::now();
+    let head = match loaded {
+        Loaded::Generated(head, layout) => {
+            let mut face = Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), solver)?;
+            face.set_increments(args.increments.unwrap_or(4));
+            let eyes = head
+                .eyes
+                .iter()
+                .zip(["eye_right", "eye_left"])
+                .map(|(e, n)| (n.to_string(), e.mesh.clone(), e.colors.clone()))
+                .collect();
+            Head {
+                assets: FaceAssets::from_generated(&head),
+                mesh: head.mesh,
+                face,
+                eyes,
+            }
+        }
+        Loaded::Imported(mesh, landmarks, layout) => {
+            say(args, format!("rigging {} vertices", mesh.vertex_count()));
+            let mut face = Face::new(RigInput::new(&mesh, &landmarks), &layout, &RigConfig::default(), solver)
+                .with_context(|| format!("rigging {}", args.face))?;
+            face.set_increments(args.increments.unwrap_or(4));
+            say(args, format!("rigged in {:.1} s", t.elapsed().as_secs_f64()));
+            Head {
+                face,
+                assets: FaceAssets::default(),
+                mesh,
+                eyes: Vec::new(),
+            }
+        }
+    };
+    Ok(head)
 }
 
 fn bar(len: usize, what: &str, quiet: bool) -> ProgressBar {
     if quiet {
         return ProgressBar::hidden();
     }
-    let pb = ProgressBar::new(len as u64);
+    let pb = if std::io::stderr().is_terminal() {
+        ProgressBar::new(len as u64)
+    } else {
+        let plain = PlainLines {
+            last: std::sync::Mutex::new(None),
+        };
+        ProgressBar::with_draw_target(
+            Some(len as u64),
+            indicatif::ProgressDrawTarget::term_like_with_hz(Box::new(plain), 1),
+        )
+    };
     pb.set_style(
         ProgressStyle::with_template("{msg:>10} [{bar:30}] {pos}/{len} {elapsed_precise}")
             .unwrap_or_else(|_| ProgressStyle::default_bar())
@@ -289,10 +404,6 @@ fn bar(len: usize, what: &str, quiet: bool) -> ProgressBar {
 
 fn run(args: &Args) -> Result<()> {
     let started = Instant::now();
-    let (backend, notice) = solver_backend(args.backend)?;
-    if let (Some(n), false) = (notice, args.quiet) {
-        eprintln!("note: {n}");
-    }
     let scale = IntensityScale::default();
     let table = MuscleTable::default();
     let animating = args.aus.is_some() || args.timeline.is_some();
@@ -307,7 +418,8 @@ fn run(args: &Args) -> Result<()> {
             }
         }
     }
-    // Everything that can be wrong with the input is checked before a file is written.
+    // Everything that can be wrong with the input or an output path is checked before a file
+    // is written, and before the GPU is probed.
     let plan = match (&args.aus, &args.timeline) {
         (Some(aus), _) => Some(FramePlan::ramp(
             &parse_aus(aus)?,
@@ -317,7 +429,8 @@ fn run(args: &Args) -> Result<()> {
         )),
         (None, Some(path)) => {
             let tl = load_timeline(path, &scale)?;
-            let plan = FramePlan::timeline(&tl, &scale, args.fps, args.frames.map(|f| f as usize));
+            let plan = FramePlan::timeline(&tl, &scale, args.fps, args.frames.map(|f| f as usize))
+                .with_context(|| format!("--timeline {}", path.display()))?;
             if plan.is_empty() {
                 bail!("{}: the timeline has no frames", path.display());
             }
@@ -331,7 +444,40 @@ fn run(args: &Args) -> Result<()> {
             bail!("--gltf {}: the file name must end in .glb or .gltf", g.display());
         }
     }
-    let mut head = load_face(args, backend)?;
+    let mut inputs: Vec<(&str, &Path)> = Vec::new();
+    if args.face != "default" {
+        inputs.push(("--face", Path::new(&args.face)));
+    }
+    for (flag, p) in [
+        ("--landmarks", &args.landmarks),
+        ("--layout", &args.layout),
+        ("--timeline", &args.timeline),
+    ] {
+        if let Some(p) = p {
+            inputs.push((flag, p.as_path()));
+        }
+    }
+    let mut outputs = OutputSet::new(&inputs);
+    let out_dir = outputs.dir("--out", &args.out)?;
+    let obj_dir = args.obj_dir.as_ref().map(|d| outputs.dir("--obj-dir", d)).transpose()?;
+    let sheet_target = match (&plan, &args.sheet) {
+        (None, sheet) => Some(sheet.clone().unwrap_or_else(|| args.out.join("fig4.png"))),
+        (Some(_), sheet) => sheet.clone(),
+    };
+    let sheet = sheet_target.as_ref().map(|s| outputs.file("--sheet", s)).transpose()?;
+    let muscles_csv = args
+        .muscles_csv
+        .as_ref()
+        .map(|c| outputs.file("--muscles-csv", c))
+        .transpose()?;
+    let gltf_out = args.gltf.as_ref().map(|g| outputs.file("--gltf", g)).transpose()?;
+
+    let loaded = load_inputs(args)?;
+    let (backend, notice) = solver_backend(args.backend)?;
+    if let Some(n) = notice {
+        say(args, format!("note: {n}"));
+    }
+    let mut head = rig(args, loaded, backend)?;
     let config = RenderConfig {
         width: args.size.width,
         height: args.size.height,
@@ -348,48 +494,49 @@ fn run(args: &Args) -> Result<()> {
     // an animation's frames are already small steps (1 increment per frame unless told).
     let neutral = head.face.clone();
     head.face.set_increments(args.increments.unwrap_or(1));
-    if !args.quiet {
-        eprintln!(
+    say(
+        args,
+        format!(
             "head: {} vertices; drawing on {}",
             head.face.vertex_count(),
             renderers[0].renderer().adapter_summary()
-        );
-    }
+        ),
+    );
 
+    outputs.create()?;
     let mut wrote: Vec<String> = Vec::new();
     match &plan {
         None => {
-            let sheet = args.sheet.clone().unwrap_or_else(|| args.out.join("fig4.png"));
+            let sheet = sheet.clone().unwrap_or_else(|| out_dir.join("fig4.png"));
             let pb = bar(fig4::PANELS.len(), "fig. 4", args.quiet);
-            let out = fig4::render_fig4(&neutral, &mut renderers, &args.out, &sheet, Some(&pb))?;
+            let out = fig4::render_fig4(&neutral, &mut renderers, &out_dir, &sheet, Some(&pb))?;
             pb.finish_and_clear();
             for (p, panel) in out.panels.iter().zip(fig4::PANELS.iter()) {
-                wrote.push(format!("{}  ({})", p.display(), fig4::label(panel)));
+                wrote.push(format!("{}  ({})", shown(&outputs, p), fig4::label(panel)));
             }
-            wrote.push(format!("{}  (contact sheet)", out.sheet.display()));
-            wrote.push(format!("{}  (landmark pixels per panel)", out.landmarks.display()));
+            wrote.push(format!("{}  (contact sheet)", shown(&outputs, &out.sheet)));
+            wrote.push(format!(
+                "{}  (landmark pixels per panel)",
+                shown(&outputs, &out.landmarks)
+            ));
         }
         Some(plan) => {
-            for dir in [Some(&args.out), args.obj_dir.as_ref()].into_iter().flatten() {
-                std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-            }
-            let outputs = FrameOutputs {
-                png_dir: Some(args.out.clone()),
-                obj_dir: args.obj_dir.clone(),
-                obj_mesh: args.obj_dir.as_ref().map(|_| head.mesh.clone()),
-                thumbnail_width: args.sheet.as_ref().map(|_| (args.size.width / 2).clamp(64, 256)),
+            let outputs_spec = FrameOutputs {
+                png_dir: Some(out_dir.clone()),
+                obj_dir: obj_dir.clone(),
+                obj_mesh: obj_dir.as_ref().map(|_| head.mesh.clone()),
+                thumbnail_width: sheet.as_ref().map(|_| (args.size.width / 2).clamp(64, 256)),
                 keep_images: false,
             };
             let pb = bar(plan.len(), "frames", args.quiet);
             let (view, style) = (args.view, args.style);
             let face = &mut head.face;
-            let report = export_frames(&mut renderers, &outputs, Some(&pb), |sink| {
+            let report = export_frames(&mut renderers, &outputs_spec, Some(&pb), |sink| {
                 solve_plan(face, plan, &table, view, style, sink)
             })?;
             pb.finish_and_clear();
-            let lm = args.out.join("landmarks2d.json");
             write_atomic(
-                &lm,
+                &out_dir.join("landmarks2d.json"),
                 landmarks_json(args.size.width, args.size.height, view, &report.landmarks_px).as_bytes(),
             )?;
             let t = report.times;
@@ -410,8 +557,11 @@ fn run(args: &Args) -> Result<()> {
             if let Some(dir) = &args.obj_dir {
                 wrote.push(format!("{}/frame_0000.obj ..  ({} OBJs)", dir.display(), report.frames));
             }
-            wrote.push(format!("{}  (68 landmark pixels per frame)", lm.display()));
-            if let Some(sheet) = &args.sheet {
+            wrote.push(format!(
+                "{}  (68 landmark pixels per frame)",
+                args.out.join("landmarks2d.json").display()
+            ));
+            if let (Some(sheet), Some(target)) = (&sheet, &sheet_target) {
                 let cells: Vec<_> = report
                     .thumbnails
                     .iter()
@@ -422,10 +572,10 @@ fn run(args: &Args) -> Result<()> {
                 let w = cells.first().map(|c| c.0.width()).unwrap_or(128);
                 let img = contact_sheet(&cells, SheetLayout::for_count(cells.len(), w));
                 tension::render::save_png_atomic(&img, sheet)
-                    .with_context(|| format!("cannot write {}", sheet.display()))?;
-                wrote.push(format!("{}  (contact sheet)", sheet.display()));
+                    .with_context(|| format!("cannot write {}", target.display()))?;
+                wrote.push(format!("{}  (contact sheet)", target.display()));
             }
-            if let Some(csv) = &args.muscles_csv {
+            if let (Some(csv), Some(target)) = (&muscles_csv, &args.muscles_csv) {
                 let mut text = format!(
                     "frame,time_s,{},{}\n",
                     muscle_status_csv_header(),
@@ -435,12 +585,16 @@ fn run(args: &Args) -> Result<()> {
                     text.push_str(&format!("{i},{},{},{}\n", plan.times[i], m.csv_row(), r.csv_row()));
                 }
                 write_atomic(csv, text.as_bytes())?;
-                wrote.push(format!("{}  (muscle and rigid status per frame)", csv.display()));
+                wrote.push(format!("{}  (muscle and rigid status per frame)", target.display()));
             }
         }
     }
 
-    if let Some(path) = &args.gltf {
+    if let (Some(path), Some(target)) = (&gltf_out, &args.gltf) {
+        say(
+            args,
+            format!("baking {} poses for the glTF's morph targets", bake_pose_count()),
+        );
         let pb = bar(bake_pose_count(), "baking", args.quiet);
         let targets = bake_targets(&neutral, &table, &|| pb.inc(1))?;
         pb.finish_and_clear();
@@ -475,10 +629,10 @@ fn run(args: &Args) -> Result<()> {
             extra_meshes: &extra,
             landmarks68: Some(*neutral.landmarks()),
         };
-        save_gltf(&scene, path).with_context(|| format!("cannot write {}", path.display()))?;
+        save_gltf(&scene, path).with_context(|| format!("cannot write {}", target.display()))?;
         wrote.push(format!(
             "{}  (glTF: {} morph targets{})",
-            path.display(),
+            target.display(),
             morphs.len(),
             if scene.animation.is_some() {
                 ", weights animation"
@@ -488,6 +642,8 @@ fn run(args: &Args) -> Result<()> {
         ));
     }
 
+    // Every output was written: swap the whole set in.
+    outputs.commit()?;
     if !args.quiet {
         println!("wrote:");
         for w in &wrote {
@@ -496,4 +652,11 @@ fn run(args: &Args) -> Result<()> {
         println!("in {:.1} s", started.elapsed().as_secs_f64());
     }
     Ok(())
+}
+
+/// A staged path as the user will find it after the commit, relative where the user gave it so.
+fn shown(outputs: &OutputSet, staged: &Path) -> String {
+    let target = outputs.final_path(staged);
+    let cwd = std::env::current_dir().unwrap_or_default();
+    target.strip_prefix(&cwd).unwrap_or(&target).display().to_string()
 }

@@ -6,6 +6,30 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
+/// `text` as it may appear in a message: at most 80 characters, longer text cut with its
+/// length noted, so a hostile file's 5 MB field is not echoed whole.
+pub fn clip(text: &str) -> String {
+    const KEEP: usize = 80;
+    if text.chars().count() <= KEEP {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(KEEP - 20).collect();
+    format!("{head}... ({} bytes in all)", text.len())
+}
+
+/// A parser's message as it may appear in an error: every word longer than 80 characters
+/// clipped (see [`clip`]) and the whole at most 600 characters.
+pub fn clip_words(message: &str) -> String {
+    let words: Vec<String> = message.split(' ').map(clip).collect();
+    let joined = words.join(" ");
+    if joined.chars().count() <= 600 {
+        joined
+    } else {
+        let head: String = joined.chars().take(580).collect();
+        format!("{head}... ({} bytes in all)", message.len())
+    }
+}
+
 /// Where in a file a problem was found.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Place {
@@ -120,10 +144,65 @@ pub enum ImportError {
         path: PathBuf,
         /// Which entry, e.g. `landmarks68[12]`.
         place: Place,
-        /// The id as written (negative or fractional ids are reported as found, truncated).
+        /// The id as written (a negative whole number, or an id at or past the vertex count).
         id: i64,
         /// The mesh's vertex count.
         vertex_count: usize,
+    },
+    /// A landmark entry is a number but not a whole vertex id (fractional, negative or huge).
+    #[error("{path}: {place}: landmark vertex id `{found}` is not a whole number in 0..{vertex_count}")]
+    LandmarkNotAnId {
+        /// The file.
+        path: PathBuf,
+        /// Which entry, e.g. `landmarks68[12]`.
+        place: Place,
+        /// The number as written in the file.
+        found: String,
+        /// The mesh's vertex count.
+        vertex_count: usize,
+    },
+    /// The landmarks name vertices that cannot be a face's 68 points (all on one vertex, the
+    /// subject's left and right swapped, ...).
+    #[error("{path}: {place}: the landmarks do not describe a face: {why}")]
+    LandmarkGeometry {
+        /// The file the landmarks came from.
+        path: PathBuf,
+        /// Where the list is.
+        place: Place,
+        /// What is wrong with them.
+        why: String,
+    },
+    /// The file is not a regular file (a device, a FIFO, a folder), or is larger than this
+    /// reader accepts.
+    #[error("{path}: {why}")]
+    NotReadable {
+        /// The file.
+        path: PathBuf,
+        /// Why it is refused.
+        why: String,
+    },
+    /// The file is larger than the documented limits (see [`crate::import::limits`]).
+    #[error("{path}: {place}: too large: {what} (the limit is {limit})")]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// Where.
+        place: Place,
+        /// What is too large, with its size.
+        what: String,
+        /// The limit, in words.
+        limit: String,
+    },
+    /// A glTF buffer URI that this reader does not follow (absolute, outside the file's
+    /// folder, a scheme other than `data:`, a device or special file).
+    #[error("{path}: {place}: buffer URI refused: {why}")]
+    BufferUri {
+        /// The glTF file.
+        path: PathBuf,
+        /// Which buffer, e.g. `buffers[0].uri`.
+        place: Place,
+        /// Why it is refused (the URI is not echoed in full).
+        why: String,
     },
     /// The file has no `landmarks68` entry.
     #[error("{path}: {place}: no \"landmarks68\" entry")]
@@ -138,6 +217,15 @@ pub enum ImportError {
 /// An error while writing a mesh.
 #[derive(Debug, Error)]
 pub enum ExportError {
+    /// The mesh breaks an invariant (non-finite coordinates, an index out of range): nothing
+    /// was written.
+    #[error("{path}: not written: the mesh is invalid: {why}")]
+    InvalidMesh {
+        /// The destination file.
+        path: PathBuf,
+        /// What is wrong, from [`crate::Mesh::validate`].
+        why: String,
+    },
     /// Writing, syncing or renaming failed.
     #[error("{path}: cannot write: {source}")]
     Io {

@@ -94,6 +94,74 @@ impl Landmarks68 {
         Some(out)
     }
 
+    /// Checks that the landmarks can be a face in the project's frame on a mesh with these
+    /// `positions`: every id in range, the eye corners, mouth corners, nose tip, nasion and
+    /// chin on distinct points, the subject's left (45, 54) at larger x than the right (36, 48),
+    /// and the nasion above the chin (+y up). Returns what is wrong, in words.
+    pub fn check_geometry(&self, positions: &[Vec3]) -> Result<(), String> {
+        if let Some((i, &id)) = self
+            .0
+            .iter()
+            .enumerate()
+            .find(|(_, id)| **id as usize >= positions.len())
+        {
+            return Err(format!(
+                "landmark {i} is vertex {id}, but the mesh has {} vertices",
+                positions.len()
+            ));
+        }
+        let p = |i: usize| positions[self.0[i] as usize];
+        let key = [
+            Self::CHIN,
+            Self::NASION,
+            Self::NOSE_TIP,
+            Self::RIGHT_EYE_OUTER,
+            Self::RIGHT_EYE_INNER,
+            Self::LEFT_EYE_INNER,
+            Self::LEFT_EYE_OUTER,
+            Self::MOUTH_RIGHT,
+            Self::MOUTH_LEFT,
+        ];
+        let size = key
+            .iter()
+            .flat_map(|&a| key.iter().map(move |&b| (p(a) - p(b)).length()))
+            .fold(0.0f32, f32::max);
+        if !(size.is_finite() && size > 0.0) {
+            return Err("the eye corners, mouth corners, nose tip, nasion and chin are all one point".into());
+        }
+        for (k, &a) in key.iter().enumerate() {
+            for &b in &key[k + 1..] {
+                if (p(a) - p(b)).length() <= 1e-4 * size {
+                    return Err(format!(
+                        "landmarks {a} and {b} are the same point (vertex {} and {})",
+                        self.0[a], self.0[b]
+                    ));
+                }
+            }
+        }
+        for (left, right, what) in [
+            (Self::LEFT_EYE_OUTER, Self::RIGHT_EYE_OUTER, "outer eye corner"),
+            (Self::MOUTH_LEFT, Self::MOUTH_RIGHT, "mouth corner"),
+        ] {
+            if p(left).x <= p(right).x {
+                return Err(format!(
+                    "the subject's left {what} (landmark {left}, x = {:.3}) is not to the +x side of the right one \
+                     (landmark {right}, x = {:.3}): left and right are swapped, or the head does not face +z",
+                    p(left).x,
+                    p(right).x
+                ));
+            }
+        }
+        if p(Self::NASION).y <= p(Self::CHIN).y {
+            return Err(format!(
+                "the nasion (landmark 27, y = {:.3}) is not above the chin (landmark 8, y = {:.3}): the head is not +y up",
+                p(Self::NASION).y,
+                p(Self::CHIN).y
+            ));
+        }
+        Ok(())
+    }
+
     /// The landmark that mirrors `i` across the midline (e.g. 36 <-> 45, 48 <-> 54);
     /// midline landmarks (8, 27-30, 33, 51, 57, 62, 66) map to themselves.
     pub fn mirror(i: usize) -> usize {

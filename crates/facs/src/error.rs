@@ -5,6 +5,29 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
+/// `text` as it may appear in a message: at most 80 characters; longer text is cut and its
+/// length noted, so hostile input (a 5 MB field, a 10k-term notation) is not echoed whole.
+pub fn clip(text: &str) -> String {
+    const KEEP: usize = 80;
+    if text.chars().count() <= KEEP {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(KEEP - 20).collect();
+    format!("{head}... ({} bytes in all)", text.len())
+}
+
+/// A parser's message with every word longer than 80 characters clipped (see [`clip`]), at
+/// most 600 characters in all.
+pub fn clip_words(message: &str) -> String {
+    let joined = message.split(' ').map(clip).collect::<Vec<_>>().join(" ");
+    if joined.chars().count() <= 600 {
+        joined
+    } else {
+        let head: String = joined.chars().take(580).collect();
+        format!("{head}... ({} bytes in all)", message.len())
+    }
+}
+
 /// A name that is not in a fixed vocabulary (muscle, action unit, emotion, blendshape, ...).
 #[derive(Clone, Debug, PartialEq, Eq, Error)]
 #[error("unknown {kind} `{name}`")]
@@ -21,6 +44,14 @@ pub enum NotationError {
     /// The input holds no action unit at all.
     #[error("empty notation: no action unit given")]
     Empty,
+    /// The input is longer than any notation can be (see [`crate::notation::MAX_NOTATION_BYTES`]).
+    #[error("notation of {bytes} bytes: longer than the limit of {limit} (a notation scores each action at most once)")]
+    TooLong {
+        /// Its length in bytes.
+        bytes: usize,
+        /// The limit in bytes.
+        limit: usize,
+    },
     /// A `+` with nothing after it (or before it).
     #[error("dangling '+' at byte {offset}")]
     DanglingPlus {
@@ -159,6 +190,14 @@ pub enum OpenFaceError {
     MissingColumn {
         /// The column name.
         column: &'static str,
+    },
+    /// The header has more columns than the reader accepts.
+    #[error("OpenFace CSV header has {found} columns, more than the limit of {limit}")]
+    TooManyColumns {
+        /// Columns in the header.
+        found: usize,
+        /// The limit.
+        limit: usize,
     },
     /// A column appears twice in the header.
     #[error("OpenFace CSV header names `{column}` twice")]

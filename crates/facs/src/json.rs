@@ -14,7 +14,7 @@ pub(crate) fn parse_value(document: &'static str, text: &str) -> Result<Value, J
         document,
         line: e.line(),
         column: e.column(),
-        message: e.to_string(),
+        message: crate::error::clip_words(&e.to_string()),
     })
 }
 
@@ -43,9 +43,9 @@ pub(crate) fn field(document: &'static str, path: &str, message: impl Into<Strin
         path: if path.is_empty() {
             "(top level)".to_string()
         } else {
-            path.to_string()
+            crate::error::clip(path)
         },
-        message: message.into(),
+        message: crate::error::clip_words(&message.into()),
     }
 }
 

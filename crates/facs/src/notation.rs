@@ -20,6 +20,7 @@
 //! are errors naming the term and its byte offset. `L12+R12` (different sides) is allowed;
 //! `U` might be either side, so `U12+L12` is a repeat.
 
+use crate::error::clip;
 use std::fmt;
 use std::str::FromStr;
 
@@ -160,7 +161,7 @@ impl AuSet {
         offset: usize,
         tokens: &mut Vec<(AuScore, String)>,
     ) -> Result<(), NotationError> {
-        let owned = || token.to_string();
+        let owned = || clip(token);
         if score.laterality != Laterality::Both && !score.au.info().unilateral {
             return Err(NotationError::NotUnilateral { token: owned(), offset });
         }
@@ -257,7 +258,17 @@ impl<'a> IntoIterator for &'a AuSet {
     }
 }
 
+/// The longest notation [`AuSet::parse`] reads, in bytes: far more than every action unit
+/// scored once with a side and an intensity.
+pub const MAX_NOTATION_BYTES: usize = 4096;
+
 fn parse(text: &str) -> Result<AuSet, NotationError> {
+    if text.len() > MAX_NOTATION_BYTES {
+        return Err(NotationError::TooLong {
+            bytes: text.len(),
+            limit: MAX_NOTATION_BYTES,
+        });
+    }
     if text.trim().is_empty() {
         return Err(NotationError::Empty);
     }
@@ -355,7 +366,7 @@ fn parse_term(term: &str, offset: usize) -> Result<Vec<AuScore>, NotationError> 
         .ok()
         .and_then(ActionUnit::new)
         .ok_or_else(|| NotationError::UnknownAu {
-            token: term.to_string(),
+            token: clip(term),
             offset,
         })?;
     let rest = term.get(i..).unwrap_or("");
@@ -366,7 +377,7 @@ fn parse_term(term: &str, offset: usize) -> Result<Vec<AuScore>, NotationError> 
             Some(level) => Some(level),
             None => {
                 return Err(NotationError::BadIntensity {
-                    token: term.to_string(),
+                    token: clip(term),
                     offset,
                 });
             }
@@ -376,7 +387,7 @@ fn parse_term(term: &str, offset: usize) -> Result<Vec<AuScore>, NotationError> 
     if chars.next().is_some() {
         return Err(if rest.chars().all(char::is_alphabetic) {
             NotationError::BadIntensity {
-                token: term.to_string(),
+                token: clip(term),
                 offset,
             }
         } else {

@@ -23,6 +23,7 @@
 //! left out, so the track interpolates across them; frames whose timestamp does not rise are
 //! left out too.
 
+use crate::error::clip;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -152,12 +153,23 @@ struct Header {
     columns: Vec<Column>,
 }
 
+/// Most columns an OpenFace CSV header may have (OpenFace 2 writes about 700).
+pub const MAX_COLUMNS: usize = 10_000;
+
 fn parse_header(line: &str) -> Result<Header, OpenFaceError> {
     let line = line.strip_prefix('\u{feff}').unwrap_or(line);
+    let found = line.split(',').count();
+    if found > MAX_COLUMNS {
+        return Err(OpenFaceError::TooManyColumns {
+            found,
+            limit: MAX_COLUMNS,
+        });
+    }
     let names: Vec<String> = line.split(',').map(|f| f.trim().to_string()).collect();
-    for (i, name) in names.iter().enumerate() {
-        if names.iter().take(i).any(|n| n == name) {
-            return Err(OpenFaceError::DuplicateColumn { column: name.clone() });
+    let mut seen = std::collections::HashSet::with_capacity(names.len());
+    for name in &names {
+        if !seen.insert(name.as_str()) {
+            return Err(OpenFaceError::DuplicateColumn { column: clip(name) });
         }
     }
     let columns: Vec<Column> = names.iter().map(|n| classify(n)).collect();
@@ -188,8 +200,8 @@ fn parse_row(header: &Header, line_no: usize, line: &str) -> Result<OpenFaceFram
     for ((column, name), field) in header.columns.iter().zip(&header.names).zip(fields) {
         let bad = |reason| OpenFaceError::BadValue {
             line: line_no,
-            column: name.clone(),
-            value: field.to_string(),
+            column: clip(name),
+            value: clip(field),
             reason,
         };
         let number = || {

@@ -41,7 +41,22 @@ pub fn write_obj(mesh: &Mesh, mut out: impl Write) -> std::io::Result<()> {
 
 /// Saves `mesh` as OBJ at `path` atomically: writes a temporary file beside it, syncs it,
 /// then renames it over `path`, so a crash mid-save leaves the old file intact.
+///
+/// A mesh that breaks [`Mesh::validate`]'s invariants, or whose normals or uvs are not
+/// finite, is refused with [`ExportError::InvalidMesh`] and nothing is written: an OBJ with
+/// `NaN` or an index past the vertices would not read back.
 pub fn save_obj(mesh: &Mesh, path: &Path) -> Result<(), ExportError> {
+    let invalid = |why: String| ExportError::InvalidMesh {
+        path: path.to_path_buf(),
+        why,
+    };
+    mesh.validate().map_err(invalid)?;
+    if let Some(i) = mesh.normals.iter().position(|n| !n.is_finite()) {
+        return Err(invalid(format!("normal {i} is not finite")));
+    }
+    if let Some(i) = mesh.uvs.iter().flatten().position(|uv| !uv.is_finite()) {
+        return Err(invalid(format!("uv {i} is not finite")));
+    }
     save_atomically(path, |file| write_obj(mesh, std::io::BufWriter::new(file)))
 }
 

@@ -1,14 +1,24 @@
 //! glTF 2.0 reading (`.gltf` with external or embedded buffers, and binary `.glb`).
 //! All triangle primitives of all meshes are merged in document order, in mesh-local space.
+//!
+//! The file is untrusted: buffers are read only from the GLB's BIN chunk, `data:` URIs, or
+//! relative paths to regular files inside the file's own folder, never more than their
+//! `byteLength`; the document is checked (indices, component types, strides, bounds, sizes)
+//! before the gltf crate reads an accessor, so malformed input is a typed error, not a panic.
 
-use std::path::Path;
+use std::io::Read;
+use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3};
+use gltf::json::accessor::{ComponentType, GenericComponentType, Type};
+use gltf::json::mesh::Semantic;
+use gltf::json::validation::Checked;
 use serde_json::Value;
 
-use crate::error::{ImportError, Place};
+use crate::error::{ImportError, Place, clip};
 use crate::import::ImportedHead;
 use crate::import::landmarks_json::landmarks_from_value;
+use crate::import::limits;
 use crate::mesh::{Mesh, compute_normals};
 
 /// Reads a glTF or GLB file.
@@ -22,21 +32,53 @@ use crate::mesh::{Mesh, compute_normals};
 ///
 /// Landmarks come from the first `extras` object holding `"landmarks68": [68 ids]`, looked
 /// for on the meshes, then the nodes, then the scenes; ids index the merged vertex array.
+///
+/// Untrusted input: only a regular file is read; a buffer's `uri` must be a `data:` URI
+/// (base64) or a relative path to a regular file inside this file's folder (no `..`, no
+/// absolute path, no scheme, no link out of the folder), and at most `byteLength` bytes of it
+/// are read. Sizes are bounded by [`limits`]; an index that overruns its view is an error,
+/// never a silently unindexed mesh.
 pub fn load_gltf(path: &Path) -> Result<ImportedHead, ImportError> {
-    let gltf_error = |e: gltf::Error| match e {
-        gltf::Error::Io(source) => ImportError::Io {
-            path: path.to_path_buf(),
-            source,
-        },
-        other => ImportError::Syntax {
-            path: path.to_path_buf(),
-            place: Place::File,
-            message: other.to_string(),
-        },
+    let bytes = super::read_regular_file(path, limits::MAX_MESH_FILE_BYTES)?;
+    let syntax = |place: Place, message: String| ImportError::Syntax {
+        path: path.to_path_buf(),
+        place,
+        message,
     };
-    let gltf = gltf::Gltf::open(path).map_err(gltf_error)?;
-    let buffers = gltf::import_buffers(&gltf.document, path.parent(), gltf.blob.clone()).map_err(gltf_error)?;
-    let document = &gltf.document;
+    let (json, blob) = if bytes.starts_with(b"glTF") {
+        split_glb(&bytes).map_err(|m| syntax(Place::Item("GLB container".into()), m))?
+    } else {
+        (&bytes[..], None)
+    };
+    let root: gltf::json::Root = gltf::json::deserialize::from_slice(json).map_err(|e| {
+        syntax(
+            Place::LineColumn(e.line(), e.column()),
+            crate::error::clip_words(&e.to_string()),
+        )
+    })?;
+    check_references(&root, path)?;
+    let document = gltf::Document::from_json(root).map_err(|e| match e {
+        gltf::Error::Validation(errors) => {
+            let (at, what) = errors
+                .first()
+                .map(|(p, e)| (p.to_string(), e.to_string()))
+                .unwrap_or_default();
+            let more = if errors.len() > 1 {
+                format!(" (and {} more problems)", errors.len() - 1)
+            } else {
+                String::new()
+            };
+            syntax(Place::Item(clip(&at)), format!("invalid glTF: {what}{more}"))
+        }
+        other => syntax(Place::File, crate::error::clip_words(&other.to_string())),
+    })?;
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let buffers = load_buffers(&document, path, &folder, blob)?;
+    check_accessors(&document, &buffers, path)?;
+    let document = &document;
 
     let mut positions: Vec<Vec3> = Vec::new();
     let mut normals: Vec<Vec3> = Vec::new();
@@ -49,7 +91,7 @@ pub fn load_gltf(path: &Path) -> Result<ImportedHead, ImportError> {
         for primitive in mesh.primitives() {
             let place =
                 |what: &str| Place::Item(format!("mesh {} primitive {} {what}", mesh.index(), primitive.index()));
-            let reader = primitive.reader(|buffer| buffers.get(buffer.index()).map(|d| &d.0[..]));
+            let reader = primitive.reader(|buffer| buffers.get(buffer.index()).map(|d| &d[..]));
             let base = positions.len();
             let Some(read) = reader.read_positions() else {
                 return Err(ImportError::Syntax {
@@ -81,9 +123,16 @@ pub fn load_gltf(path: &Path) -> Result<ImportedHead, ImportError> {
             }
             uvs.resize(positions.len(), Vec2::ZERO);
 
-            let indices: Vec<u32> = match reader.read_indices() {
-                Some(read) => read.into_u32().collect(),
-                None => (0..count as u32).collect(),
+            let indices: Vec<u32> = match (primitive.indices(), reader.read_indices()) {
+                (None, _) => (0..count as u32).collect(),
+                (Some(_), Some(read)) => read.into_u32().collect(),
+                (Some(_), None) => {
+                    return Err(ImportError::Syntax {
+                        path: path.to_path_buf(),
+                        place: place("indices"),
+                        message: "the index accessor cannot be read from its buffer".into(),
+                    });
+                }
             };
             if let Some((k, &i)) = indices.iter().enumerate().find(|&(_, &i)| i as usize >= count) {
                 return Err(ImportError::IndexOutOfRange {
@@ -173,7 +222,7 @@ fn find_landmarks(
         let value: Value = serde_json::from_str(raw.get()).map_err(|e| ImportError::Syntax {
             path: path.to_path_buf(),
             place: Place::Item(place.clone()),
-            message: e.to_string(),
+            message: crate::error::clip_words(&e.to_string()),
         })?;
         if let Some(list) = value.get("landmarks68") {
             let place = format!("{place} landmarks68");
@@ -181,4 +230,400 @@ fn find_landmarks(
         }
     }
     Ok(None)
+}
+
+/// The JSON chunk and the optional BIN chunk of a GLB container, checked against its own
+/// lengths (the gltf crate's reader trusts the header's length).
+fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), String> {
+    let u32_at = |at: usize| -> Option<u32> {
+        bytes
+            .get(at..at + 4)
+            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
+    };
+    let version = u32_at(4).ok_or("the 12-byte header is cut short")?;
+    if version != 2 {
+        return Err(format!("GLB version {version} (only 2 is read)"));
+    }
+    let length = u32_at(8).ok_or("the 12-byte header is cut short")? as usize;
+    if length < 20 || length > bytes.len() {
+        return Err(format!(
+            "the header's length {length} does not fit the file (at least 20, at most the file's size)"
+        ));
+    }
+    let bytes = &bytes[..length];
+    let chunk = |at: usize| -> Result<Option<(u32, &[u8])>, String> {
+        if at >= bytes.len() {
+            return Ok(None);
+        }
+        let (Some(len), Some(kind)) = (u32_at(at), u32_at(at + 4)) else {
+            return Err(format!("a chunk header at byte {at} is cut short"));
+        };
+        let data = bytes
+            .get(at + 8..)
+            .and_then(|rest| rest.get(..len as usize))
+            .ok_or_else(|| format!("the chunk at byte {at} claims {len} bytes past the end of the file"))?;
+        Ok(Some((kind, data)))
+    };
+    const JSON: u32 = 0x4E4F_534A;
+    const BIN: u32 = 0x004E_4942;
+    let (kind, json) = chunk(12)?.ok_or("no JSON chunk")?;
+    if kind != JSON {
+        return Err("the first chunk is not JSON".into());
+    }
+    let next = 12 + 8 + json.len();
+    let next = next + (4 - next % 4) % 4;
+    let bin = match chunk(next)? {
+        Some((BIN, data)) => Some(data),
+        _ => None,
+    };
+    Ok((json, bin))
+}
+
+/// Checks the indices that the gltf crate's own validation dereferences without checking
+/// (a primitive's attribute and index accessors), and the number of primitives.
+fn check_references(root: &gltf::json::Root, path: &Path) -> Result<(), ImportError> {
+    let primitives: usize = root.meshes.iter().map(|m| m.primitives.len()).sum();
+    if primitives > limits::MAX_PRIMITIVES {
+        return Err(ImportError::TooLarge {
+            path: path.to_path_buf(),
+            place: Place::Item("meshes".into()),
+            what: format!("{primitives} primitives"),
+            limit: limits::MAX_PRIMITIVES.to_string(),
+        });
+    }
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let named = primitive
+                .attributes
+                .iter()
+                .map(|(semantic, index)| (semantic_name(semantic), index.value()))
+                .chain(primitive.indices.map(|i| ("indices".to_string(), i.value())));
+            for (what, index) in named {
+                if index >= root.accessors.len() {
+                    return Err(ImportError::IndexOutOfRange {
+                        path: path.to_path_buf(),
+                        place: Place::Item(format!("meshes[{m}].primitives[{p}] {}", clip(&what))),
+                        what: "accessor",
+                        index: i64::try_from(index).unwrap_or(i64::MAX),
+                        count: root.accessors.len(),
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn semantic_name(semantic: &Checked<Semantic>) -> String {
+    match semantic {
+        Checked::Valid(s) => format!("attributes.{}", s.to_string()),
+        Checked::Invalid => "attributes (an unknown semantic)".into(),
+    }
+}
+
+/// Every buffer's bytes: exactly `byteLength` of them, from the GLB's BIN chunk, a `data:`
+/// URI or a regular file inside `folder`.
+fn load_buffers(
+    document: &gltf::Document,
+    path: &Path,
+    folder: &Path,
+    blob: Option<&[u8]>,
+) -> Result<Vec<Vec<u8>>, ImportError> {
+    let mut total = 0u64;
+    let mut out = Vec::new();
+    for buffer in document.buffers() {
+        let i = buffer.index();
+        let place = || Place::Item(format!("buffers[{i}]"));
+        let len = buffer.length() as u64;
+        total = total.saturating_add(len);
+        if len > limits::MAX_BUFFER_BYTES || total > limits::MAX_BUFFER_BYTES {
+            return Err(ImportError::TooLarge {
+                path: path.to_path_buf(),
+                place: place(),
+                what: format!("byteLength {len} (all buffers: {total} bytes)"),
+                limit: format!("{} bytes in all", limits::MAX_BUFFER_BYTES),
+            });
+        }
+        let short = |from: &str| ImportError::Syntax {
+            path: path.to_path_buf(),
+            place: place(),
+            message: format!("{from} holds fewer bytes than the buffer's byteLength {len}"),
+        };
+        let data = match buffer.source() {
+            gltf::buffer::Source::Bin => {
+                let blob = blob.filter(|_| i == 0).ok_or_else(|| ImportError::Syntax {
+                    path: path.to_path_buf(),
+                    place: place(),
+                    message: "a buffer without a uri must be the first buffer of a GLB with a BIN chunk".into(),
+                })?;
+                blob.get(..len as usize)
+                    .ok_or_else(|| short("the GLB's BIN chunk"))?
+                    .to_vec()
+            }
+            gltf::buffer::Source::Uri(uri) => {
+                let refused = |why: &str| ImportError::BufferUri {
+                    path: path.to_path_buf(),
+                    place: Place::Item(format!("buffers[{i}].uri")),
+                    why: why.to_string(),
+                };
+                if let Some(rest) = uri.strip_prefix("data:") {
+                    let (_, payload) = rest
+                        .split_once(";base64,")
+                        .ok_or_else(|| refused("a data URI must be base64 (`data:...;base64,...`)"))?;
+                    let mut data = decode_base64(payload, len as usize)
+                        .ok_or_else(|| refused("the data URI's base64 is malformed"))?;
+                    if (data.len() as u64) < len {
+                        return Err(short("the data URI"));
+                    }
+                    data.truncate(len as usize);
+                    data
+                } else {
+                    read_relative(uri, folder, len).map_err(|why| refused(&why))?
+                }
+            }
+        };
+        out.push(data);
+    }
+    Ok(out)
+}
+
+/// Reads `len` bytes of the file that the relative URI `uri` names inside `folder`, or says
+/// why it is not followed.
+fn read_relative(uri: &str, folder: &Path, len: u64) -> Result<Vec<u8>, String> {
+    if uri.contains('\\') {
+        return Err("backslashes are not allowed in a URI".into());
+    }
+    if uri.starts_with('/') {
+        return Err("an absolute path is never followed".into());
+    }
+    let first = uri.split(['/', '?', '#']).next().unwrap_or("");
+    if first.contains(':') {
+        return Err("only data: URIs and relative paths are followed (no scheme such as file:)".into());
+    }
+    let decoded = percent_decode(uri).ok_or("the URI's %-escapes are malformed")?;
+    if decoded.contains('\0') || decoded.starts_with('/') {
+        return Err("the URI decodes to an absolute path or a NUL byte".into());
+    }
+    if decoded.split('/').any(|c| c == "..") {
+        return Err("`..` may not leave the glTF file's folder".into());
+    }
+    let base = folder
+        .canonicalize()
+        .map_err(|e| format!("the glTF file's folder cannot be resolved: {e}"))?;
+    let target = base
+        .join(&decoded)
+        .canonicalize()
+        .map_err(|_| format!("`{}` cannot be opened beside the glTF file", clip(&decoded)))?;
+    if !target.starts_with(&base) {
+        return Err("it links out of the glTF file's folder".into());
+    }
+    let meta = std::fs::metadata(&target).map_err(|_| format!("`{}` cannot be opened", clip(&decoded)))?;
+    if !meta.is_file() {
+        return Err(format!(
+            "`{}` is not a regular file (a device, pipe or folder is never read)",
+            clip(&decoded)
+        ));
+    }
+    let file = std::fs::File::open(&target).map_err(|_| format!("`{}` cannot be opened", clip(&decoded)))?;
+    let mut data = Vec::with_capacity(len.min(meta.len()) as usize);
+    file.take(len)
+        .read_to_end(&mut data)
+        .map_err(|_| format!("`{}` cannot be read", clip(&decoded)))?;
+    if (data.len() as u64) < len {
+        return Err(format!(
+            "`{}` is shorter than the buffer's byteLength {len}",
+            clip(&decoded)
+        ));
+    }
+    Ok(data)
+}
+
+/// `%XX` escapes decoded; `None` for a malformed escape or text that is not UTF-8.
+fn percent_decode(text: &str) -> Option<String> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut k = 0;
+    while k < bytes.len() {
+        if bytes[k] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(k + 1..k + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            k += 3;
+        } else {
+            out.push(bytes[k]);
+            k += 1;
+        }
+    }
+    String::from_utf8(out).ok()
+}
+
+/// Standard base64 (padding optional), decoding at most `limit` bytes (more are not needed).
+fn decode_base64(text: &str, limit: usize) -> Option<Vec<u8>> {
+    let value = |c: u8| -> Option<u32> {
+        Some(match c {
+            b'A'..=b'Z' => c - b'A',
+            b'a'..=b'z' => c - b'a' + 26,
+            b'0'..=b'9' => c - b'0' + 52,
+            b'+' | b'-' => 62,
+            b'/' | b'_' => 63,
+            _ => return None,
+        } as u32)
+    };
+    let text = text.trim_end_matches('=').as_bytes();
+    let mut out = Vec::with_capacity((text.len() / 4 * 3 + 3).min(limit + 3));
+    for chunk in text.chunks(4) {
+        if out.len() >= limit {
+            break;
+        }
+        if chunk.len() == 1 {
+            return None;
+        }
+        let mut acc = 0u32;
+        for (k, &c) in chunk.iter().enumerate() {
+            acc |= value(c)? << (18 - 6 * k);
+        }
+        let bytes = acc.to_be_bytes();
+        out.extend_from_slice(&bytes[1..chunk.len()]);
+    }
+    Some(out)
+}
+
+/// The component types and shapes this reader accepts for each accessor it reads.
+fn accepts(what: &str, ct: ComponentType, ty: Type, normalized: bool) -> bool {
+    match what {
+        "POSITION" | "NORMAL" => ct == ComponentType::F32 && ty == Type::Vec3,
+        "TEXCOORD_0" => {
+            ty == Type::Vec2
+                && (ct == ComponentType::F32 || (normalized && matches!(ct, ComponentType::U8 | ComponentType::U16)))
+        }
+        "indices" => ty == Type::Scalar && matches!(ct, ComponentType::U8 | ComponentType::U16 | ComponentType::U32),
+        _ => false,
+    }
+}
+
+fn expected(what: &str) -> &'static str {
+    match what {
+        "POSITION" | "NORMAL" => "VEC3 of FLOAT",
+        "TEXCOORD_0" => "VEC2 of FLOAT or normalized UNSIGNED_BYTE/UNSIGNED_SHORT",
+        _ => "SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT",
+    }
+}
+
+/// Checks every accessor that [`load_gltf`] reads (POSITION, NORMAL, TEXCOORD_0, indices):
+/// component type and shape, a buffer view (no sparse storage), a stride no smaller than an
+/// element, every element inside its view and every view inside its buffer; attribute counts
+/// that agree within a primitive, and the merged vertex count within [`limits::MAX_VERTICES`].
+fn check_accessors(document: &gltf::Document, buffers: &[Vec<u8>], path: &Path) -> Result<(), ImportError> {
+    let root = document.as_json();
+    let mut vertices = 0usize;
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let count_of = |what: &str, index: usize| -> Result<usize, ImportError> {
+                let place = Place::Item(format!("meshes[{m}].primitives[{p}] {what} (accessors[{index}])"));
+                let bad = |message: String| ImportError::Syntax {
+                    path: path.to_path_buf(),
+                    place: place.clone(),
+                    message,
+                };
+                let a = &root.accessors[index];
+                let (Checked::Valid(GenericComponentType(ct)), Checked::Valid(ty)) = (&a.component_type, &a.type_)
+                else {
+                    return Err(bad("invalid componentType or type".into()));
+                };
+                if !accepts(what, *ct, *ty, a.normalized) {
+                    return Err(bad(format!(
+                        "{ty:?} of {ct:?}{} where this reader needs {}",
+                        if a.normalized { " (normalized)" } else { "" },
+                        expected(what)
+                    )));
+                }
+                if a.sparse.is_some() {
+                    return Err(ImportError::Unsupported {
+                        path: path.to_path_buf(),
+                        place,
+                        message: "sparse accessors".into(),
+                    });
+                }
+                let count = a.count.0;
+                if count == 0 {
+                    return Err(bad("the accessor has no elements (count 0)".into()));
+                }
+                let view_index = a
+                    .buffer_view
+                    .ok_or_else(|| bad("the accessor has no bufferView".into()))?
+                    .value();
+                let view = &root.buffer_views[view_index];
+                let element = (ct.size() * ty.multiplicity()) as u64;
+                let stride = view.byte_stride.map_or(element, |s| s.0 as u64);
+                if stride < element {
+                    return Err(bad(format!(
+                        "bufferViews[{view_index}].byteStride {stride} is smaller than one element ({element} bytes)"
+                    )));
+                }
+                let offset = a.byte_offset.map_or(0, |o| o.0);
+                let end = (count - 1)
+                    .checked_mul(stride)
+                    .and_then(|b| b.checked_add(offset))
+                    .and_then(|b| b.checked_add(element));
+                let view_len = view.byte_length.0;
+                if end.is_none_or(|end| end > view_len) {
+                    return Err(bad(format!(
+                        "{count} elements at byteOffset {offset} overrun bufferViews[{view_index}] ({view_len} bytes)"
+                    )));
+                }
+                let buffer_index = view.buffer.value();
+                let view_offset = view.byte_offset.map_or(0, |o| o.0);
+                let have = buffers.get(buffer_index).map_or(0, |b| b.len() as u64);
+                if view_offset.checked_add(view_len).is_none_or(|e| e > have) {
+                    return Err(bad(format!(
+                        "bufferViews[{view_index}] (byteOffset {view_offset}, byteLength {view_len}) overruns buffers[{buffer_index}] ({have} bytes)"
+                    )));
+                }
+                usize::try_from(count).map_err(|_| bad(format!("count {count} is too large")))
+            };
+            let mut positions = None;
+            for (semantic, index) in &primitive.attributes {
+                let what = match semantic {
+                    Checked::Valid(Semantic::Positions) => "POSITION",
+                    Checked::Valid(Semantic::Normals) => "NORMAL",
+                    Checked::Valid(Semantic::TexCoords(0)) => "TEXCOORD_0",
+                    _ => continue,
+                };
+                let count = count_of(what, index.value())?;
+                match positions {
+                    None => positions = Some(count),
+                    Some(n) if n != count => {
+                        return Err(ImportError::Syntax {
+                            path: path.to_path_buf(),
+                            place: Place::Item(format!("meshes[{m}].primitives[{p}] {what}")),
+                            message: format!("{count} elements where the other attributes have {n}"),
+                        });
+                    }
+                    Some(_) => {}
+                }
+            }
+            if let Some(i) = primitive.indices {
+                let count = count_of("indices", i.value())?;
+                if count > 3 * limits::MAX_TRIANGLES {
+                    return Err(ImportError::TooLarge {
+                        path: path.to_path_buf(),
+                        place: Place::Item(format!("meshes[{m}].primitives[{p}] indices")),
+                        what: format!("{count} indices"),
+                        limit: format!("{} indices", 3 * limits::MAX_TRIANGLES),
+                    });
+                }
+            }
+            vertices = vertices.saturating_add(positions.unwrap_or(0));
+            if vertices > limits::MAX_VERTICES {
+                return Err(ImportError::TooLarge {
+                    path: path.to_path_buf(),
+                    place: Place::Item(format!("meshes[{m}].primitives[{p}]")),
+                    what: format!(
+                        "{vertices} vertices so far (every primitive of every mesh is merged, so a mesh listed many times counts each time)"
+                    ),
+                    limit: format!("{} vertices", limits::MAX_VERTICES),
+                });
+            }
+        }
+    }
+    Ok(())
 }

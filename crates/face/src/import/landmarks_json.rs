@@ -10,14 +10,11 @@ use crate::landmarks::Landmarks68;
 
 /// Reads `{"landmarks68": [...]}` from `path` and checks the ids against `vertex_count`.
 pub fn load_landmarks_json(path: &Path, vertex_count: usize) -> Result<Landmarks68, ImportError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ImportError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let value: Value = serde_json::from_str(&text).map_err(|e| ImportError::Syntax {
+    let bytes = super::read_regular_file(path, super::limits::MAX_LANDMARKS_FILE_BYTES)?;
+    let value: Value = serde_json::from_slice(&bytes).map_err(|e| ImportError::Syntax {
         path: path.to_path_buf(),
         place: Place::LineColumn(e.line(), e.column()),
-        message: e.to_string(),
+        message: crate::error::clip_words(&e.to_string()),
     })?;
     let list = value.get("landmarks68").ok_or_else(|| ImportError::MissingLandmarks {
         path: path.to_path_buf(),
@@ -57,17 +54,33 @@ pub(crate) fn landmarks_from_value(
             Some(id) => id,
             None => {
                 return Err(match item.as_f64() {
-                    Some(f) => out_of_range(f as i64),
+                    // Negative whole numbers are ids out of range; fractions and numbers past
+                    // i64 are no ids at all, reported as written (not truncated).
+                    Some(f) if f.fract() == 0.0 && item.is_i64() => out_of_range(f as i64),
+                    Some(_) => ImportError::LandmarkNotAnId {
+                        path: path.to_path_buf(),
+                        place: Place::Item(format!("{place}[{i}]")),
+                        found: crate::error::clip(&item.to_string()),
+                        vertex_count,
+                    },
                     None => ImportError::Syntax {
                         path: path.to_path_buf(),
                         place: Place::Item(format!("{place}[{i}]")),
-                        message: format!("expected a vertex id, found {item}"),
+                        message: format!("expected a vertex id, found {}", crate::error::clip(&item.to_string())),
                     },
                 });
             }
         };
         if id >= vertex_count as u64 {
-            return Err(out_of_range(i64::try_from(id).unwrap_or(i64::MAX)));
+            return Err(match i64::try_from(id) {
+                Ok(id) => out_of_range(id),
+                Err(_) => ImportError::LandmarkNotAnId {
+                    path: path.to_path_buf(),
+                    place: Place::Item(format!("{place}[{i}]")),
+                    found: id.to_string(),
+                    vertex_count,
+                },
+            });
         }
         *slot = id as u32;
     }

@@ -5,15 +5,70 @@ mod gltf;
 mod landmarks_json;
 mod obj;
 
+use std::io::Read;
 use std::path::Path;
 
 pub use self::gltf::load_gltf;
 pub use landmarks_json::load_landmarks_json;
 pub use obj::{load_obj, parse_obj};
 
-use crate::error::ImportError;
+use crate::error::{ImportError, Place};
 use crate::landmarks::Landmarks68;
 use crate::mesh::Mesh;
+
+/// The documented size limits of the importers: larger input is refused with
+/// [`ImportError::TooLarge`] before it is read in full, so a hostile file cannot exhaust memory.
+pub mod limits {
+    /// Most vertices a head may have (after merging a glTF's primitives). Rigging and baking
+    /// time grow linearly with it: about a minute per 100k vertices on two cores.
+    pub const MAX_VERTICES: usize = 1_000_000;
+    /// Most triangles a head may have.
+    pub const MAX_TRIANGLES: usize = 4_000_000;
+    /// Largest mesh file (OBJ text, glTF JSON, GLB) in bytes: 1 GiB.
+    pub const MAX_MESH_FILE_BYTES: u64 = 1 << 30;
+    /// Largest external glTF buffer (`byteLength`) in bytes: 1 GiB.
+    pub const MAX_BUFFER_BYTES: u64 = 1 << 30;
+    /// Largest landmarks JSON in bytes: 16 MiB.
+    pub const MAX_LANDMARKS_FILE_BYTES: u64 = 16 << 20;
+    /// Most primitives (summed over meshes) a glTF may list.
+    pub const MAX_PRIMITIVES: usize = 10_000;
+}
+
+/// Reads all of `path`, refusing anything but a regular file (devices, FIFOs, folders) and
+/// files over `max_bytes`. Reads at most `max_bytes + 1` bytes, so a file that grows while it
+/// is read is refused too.
+pub fn read_regular_file(path: &Path, max_bytes: u64) -> Result<Vec<u8>, ImportError> {
+    let io = |source| ImportError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(ImportError::NotReadable {
+            path: path.to_path_buf(),
+            why: "not a regular file (a folder, device or pipe is never read)".into(),
+        });
+    }
+    if meta.len() > max_bytes {
+        return Err(too_large_file(path, meta.len(), max_bytes));
+    }
+    let file = std::fs::File::open(path).map_err(io)?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(max_bytes + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > max_bytes {
+        return Err(too_large_file(path, bytes.len() as u64, max_bytes));
+    }
+    Ok(bytes)
+}
+
+fn too_large_file(path: &Path, bytes: u64, max_bytes: u64) -> ImportError {
+    ImportError::TooLarge {
+        path: path.to_path_buf(),
+        place: Place::File,
+        what: format!("{} bytes or more", bytes),
+        limit: format!("{max_bytes} bytes"),
+    }
+}
 
 /// A head read from a file: its mesh (vertex order as in the file) and, if known, landmarks.
 #[derive(Debug, Clone, PartialEq)]
@@ -43,8 +98,20 @@ pub fn load_head(path: &Path, landmarks: Option<&Path>) -> Result<ImportedHead, 
             });
         }
     };
-    if let Some(json) = landmarks {
-        head.landmarks = Some(load_landmarks_json(json, head.mesh.vertex_count())?);
+    let (place_path, place) = match landmarks {
+        Some(json) => {
+            head.landmarks = Some(load_landmarks_json(json, head.mesh.vertex_count())?);
+            (json, "landmarks68")
+        }
+        None => (path, "extras landmarks68"),
+    };
+    if let Some(lm) = &head.landmarks {
+        lm.check_geometry(&head.mesh.positions)
+            .map_err(|why| ImportError::LandmarkGeometry {
+                path: place_path.to_path_buf(),
+                place: Place::Item(place.into()),
+                why,
+            })?;
     }
     Ok(head)
 }

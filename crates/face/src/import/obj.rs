@@ -1,21 +1,41 @@
 //! Wavefront OBJ reading: one vertex per `v` line, in file order, so vertex ids match the file.
 //! Quads and n-gons are fan-triangulated; per-corner normals and uvs are averaged per position.
 
-use std::io::BufRead;
+use std::io::{BufRead, Read};
 use std::path::{Path, PathBuf};
 
 use glam::{Vec2, Vec3};
 
 use crate::error::{ImportError, Place};
+use crate::import::limits;
 use crate::mesh::{Mesh, compute_normals};
 
 /// Reads an OBJ file. See [`parse_obj`] for what is kept.
+///
+/// Only a regular file of at most [`limits::MAX_MESH_FILE_BYTES`] is read (never a device or
+/// pipe); it is streamed, not read whole.
 pub fn load_obj(path: &Path) -> Result<Mesh, ImportError> {
-    let file = std::fs::File::open(path).map_err(|source| ImportError::Io {
+    let io = |source| ImportError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
-    parse_obj(std::io::BufReader::new(file), path)
+    };
+    let meta = std::fs::metadata(path).map_err(io)?;
+    if !meta.is_file() {
+        return Err(ImportError::NotReadable {
+            path: path.to_path_buf(),
+            why: "not a regular file (a folder, device or pipe is never read)".into(),
+        });
+    }
+    if meta.len() > limits::MAX_MESH_FILE_BYTES {
+        return Err(ImportError::TooLarge {
+            path: path.to_path_buf(),
+            place: Place::File,
+            what: format!("{} bytes", meta.len()),
+            limit: format!("{} bytes", limits::MAX_MESH_FILE_BYTES),
+        });
+    }
+    let file = std::fs::File::open(path).map_err(io)?;
+    parse_obj(std::io::BufReader::new(file.take(limits::MAX_MESH_FILE_BYTES)), path)
 }
 
 /// Parses OBJ text from `reader`; `path` only names the source in errors.
@@ -26,14 +46,30 @@ pub fn load_obj(path: &Path) -> Result<Mesh, ImportError> {
 /// file's, averaged per position, when every vertex on a face got one; otherwise they are
 /// computed from the geometry. Uvs are kept when any face corner has one (vertices without
 /// one get (0, 0)), averaged per position where a seam splits them.
+///
+/// A UTF-8 byte order mark before the first line is skipped (it would otherwise hide the
+/// first statement and shift every vertex id). Text that is not UTF-8 is a syntax error naming
+/// its line; more than [`limits::MAX_VERTICES`] vertices or [`limits::MAX_TRIANGLES`] triangles
+/// is [`ImportError::TooLarge`].
 pub fn parse_obj(reader: impl BufRead, path: &Path) -> Result<Mesh, ImportError> {
     let mut parser = ObjParser::new(path);
     for (index, line) in reader.lines().enumerate() {
-        let line = line.map_err(|source| ImportError::Io {
-            path: path.to_path_buf(),
-            source,
+        let line = line.map_err(|source| {
+            if source.kind() == std::io::ErrorKind::InvalidData {
+                parser.syntax(index + 1, "not UTF-8 text")
+            } else {
+                ImportError::Io {
+                    path: path.to_path_buf(),
+                    source,
+                }
+            }
         })?;
-        parser.line(index + 1, &line)?;
+        let line = if index == 0 {
+            line.strip_prefix('\u{feff}').unwrap_or(&line)
+        } else {
+            &line
+        };
+        parser.line(index + 1, line)?;
     }
     parser.finish()
 }
@@ -78,6 +114,15 @@ impl ObjParser {
         }
     }
 
+    fn too_large(&self, line: usize, what: &str, limit: usize) -> ImportError {
+        ImportError::TooLarge {
+            path: self.path.clone(),
+            place: Place::Line(line),
+            what: what.to_string(),
+            limit: limit.to_string(),
+        }
+    }
+
     fn floats<const N: usize>(
         &self,
         line: usize,
@@ -108,14 +153,23 @@ impl ObjParser {
         let mut fields = text.split_whitespace();
         match fields.next() {
             Some("v") => {
+                if self.positions.len() >= limits::MAX_VERTICES {
+                    return Err(self.too_large(line, "more vertices", limits::MAX_VERTICES));
+                }
                 let [x, y, z] = self.floats(line, &mut fields, "position")?;
                 self.positions.push(Vec3::new(x, y, z));
             }
             Some("vn") => {
+                if self.file_normals.len() >= 4 * limits::MAX_VERTICES {
+                    return Err(self.too_large(line, "more normals", 4 * limits::MAX_VERTICES));
+                }
                 let [x, y, z] = self.floats(line, &mut fields, "normal")?;
                 self.file_normals.push(Vec3::new(x, y, z));
             }
             Some("vt") => {
+                if self.file_uvs.len() >= 4 * limits::MAX_VERTICES {
+                    return Err(self.too_large(line, "more uvs", 4 * limits::MAX_VERTICES));
+                }
                 // The v coordinate is optional in OBJ (1D textures).
                 let mut uv = [0.0f32; 2];
                 let [u] = self.floats(line, &mut fields, "uv")?;
@@ -197,6 +251,9 @@ impl ObjParser {
             let tri = [corners[0].0, corners[k].0, corners[k + 1].0];
             if tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] {
                 return Err(self.syntax(line, "a face repeats a vertex"));
+            }
+            if self.triangles.len() >= limits::MAX_TRIANGLES {
+                return Err(self.too_large(line, "more triangles", limits::MAX_TRIANGLES));
             }
             self.triangles.push(tri);
         }

@@ -102,6 +102,7 @@ fn surface_vertex(pos: &[Vec3], nrm: &[Vec3], eligible: &[bool], p: Vec3) -> Opt
 
 /// Builds the net; returns it with its map.
 pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Result<(TensionNet, RigMap), RigError> {
+    super::check::check_input(input)?;
     let mesh = input.mesh;
     let n = mesh.positions.len();
     let pos = &mesh.positions;

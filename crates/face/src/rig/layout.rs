@@ -131,6 +131,21 @@ pub const LAYOUT_FORMAT: &str = "tension-muscle-layout/1";
 pub const DEFAULT_LAYOUT_JSON: &str =
     include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/face/muscles.json"));
 
+/// Most entries a layout may list.
+pub const MAX_ENTRIES: usize = 1_000;
+/// Largest `max_force` of an entry (the shipped layout's largest is a few units).
+pub const MAX_FORCE: f32 = 1_000.0;
+/// Largest offset, semi-axis, spread, head radius or reference distance, cm.
+pub const MAX_CM: f32 = 100.0;
+/// Largest lid raise or tighten, cm.
+pub const MAX_LID_CM: f32 = 5.0;
+/// Largest layout file, bytes.
+pub const MAX_LAYOUT_FILE_BYTES: u64 = 16 << 20;
+
+fn face_clip(text: &str) -> String {
+    crate::error::clip(text)
+}
+
 /// A layout that cannot be used.
 #[derive(Debug, thiserror::Error)]
 pub enum LayoutError {
@@ -154,12 +169,20 @@ pub enum LayoutError {
         /// serde's message, which names the field.
         message: String,
     },
-    /// A value is out of range.
+    /// A top-level field (format, scale, jaw, lids, the number of entries) is out of range.
+    #[error("{file}: {why}")]
+    InvalidField {
+        /// The file.
+        file: String,
+        /// What is wrong, naming the field.
+        why: String,
+    },
+    /// A value of a muscle entry is out of range.
     #[error("{file}: muscles[{entry}] ({muscle}): {why}")]
     Invalid {
         /// The file.
         file: String,
-        /// Entry index, or usize::MAX for top-level fields.
+        /// Entry index.
         entry: usize,
         /// The muscle's name.
         muscle: String,
@@ -176,9 +199,16 @@ impl MuscleLayout {
 
     /// Reads a layout file.
     pub fn load(path: &Path) -> Result<MuscleLayout, LayoutError> {
-        let text = std::fs::read_to_string(path).map_err(|source| LayoutError::Io {
-            path: path.to_path_buf(),
-            source,
+        let bytes = crate::import::read_regular_file(path, MAX_LAYOUT_FILE_BYTES).map_err(|e| match e {
+            crate::ImportError::Io { path, source } => LayoutError::Io { path, source },
+            other => LayoutError::InvalidField {
+                file: path.display().to_string(),
+                why: other.to_string(),
+            },
+        })?;
+        let text = String::from_utf8(bytes).map_err(|e| LayoutError::InvalidField {
+            file: path.display().to_string(),
+            why: format!("not UTF-8 text (at byte {})", e.utf8_error().valid_up_to()),
         })?;
         Self::from_json_str(&text, &path.display().to_string())
     }
@@ -189,23 +219,24 @@ impl MuscleLayout {
             file: file.to_string(),
             line: e.line(),
             column: e.column(),
-            message: e.to_string(),
+            message: crate::error::clip_words(&e.to_string()),
         })?;
         layout.validate(file)?;
         Ok(layout)
     }
 
     fn validate(&self, file: &str) -> Result<(), LayoutError> {
-        let top = |why: String| LayoutError::Invalid {
-            file: file.into(),
-            entry: usize::MAX,
-            muscle: "-".into(),
-            why,
-        };
+        let top = |why: String| LayoutError::InvalidField { file: file.into(), why };
+        if self.muscles.len() > MAX_ENTRIES {
+            return Err(top(format!(
+                "muscles lists {} entries, more than the limit of {MAX_ENTRIES}",
+                self.muscles.len()
+            )));
+        }
         if self.format != LAYOUT_FORMAT {
             return Err(top(format!(
                 "format must be \"{LAYOUT_FORMAT}\", got \"{}\"",
-                self.format
+                face_clip(&self.format)
             )));
         }
         if self.scale.from >= 68 || self.scale.to >= 68 || self.scale.from == self.scale.to {
@@ -213,20 +244,21 @@ impl MuscleLayout {
                 "scale.from and scale.to must be two different landmarks 0-67".into()
             ));
         }
-        if !(self.scale.reference_cm.is_finite() && self.scale.reference_cm > 0.0) {
-            return Err(top("scale.reference_cm must be positive".into()));
+        if !(self.scale.reference_cm.is_finite() && self.scale.reference_cm > 0.0 && self.scale.reference_cm <= MAX_CM)
+        {
+            return Err(top(format!("scale.reference_cm must be positive, at most {MAX_CM}")));
         }
         if !(self.jaw.max_open_deg.is_finite() && (0.0..=60.0).contains(&self.jaw.max_open_deg)) {
             return Err(top("jaw.max_open_deg must be in [0, 60]".into()));
         }
         if !(self.lids.raise_cm.is_finite()
             && self.lids.tighten_cm.is_finite()
-            && self.lids.raise_cm >= 0.0
-            && self.lids.tighten_cm >= 0.0)
+            && (0.0..=MAX_LID_CM).contains(&self.lids.raise_cm)
+            && (0.0..=MAX_LID_CM).contains(&self.lids.tighten_cm))
         {
-            return Err(top(
-                "lids.raise_cm and lids.tighten_cm must be finite and non-negative".into()
-            ));
+            return Err(top(format!(
+                "lids.raise_cm and lids.tighten_cm must be in [0, {MAX_LID_CM}]"
+            )));
         }
         for (i, m) in self.muscles.iter().enumerate() {
             let bad = |why: &str| LayoutError::Invalid {
@@ -243,19 +275,24 @@ impl MuscleLayout {
                 let a = a
                     .as_ref()
                     .ok_or_else(|| bad(&format!("{name} is required for a {:?} muscle", m.kind)))?;
-                if a.at.is_empty() || a.at.iter().any(|&l| l >= 68) {
-                    return Err(bad(&format!("{name}.at must list landmarks 0-67")));
+                if a.at.is_empty() || a.at.len() > 68 || a.at.iter().any(|&l| l >= 68) {
+                    return Err(bad(&format!("{name}.at must list 1-68 landmarks 0-67")));
                 }
-                if a.offset.iter().any(|v| !v.is_finite()) {
-                    return Err(bad(&format!("{name}.offset must be finite")));
+                if a.offset.iter().any(|v| !(v.is_finite() && v.abs() <= MAX_CM)) {
+                    return Err(bad(&format!("{name}.offset must be finite, at most {MAX_CM} cm")));
                 }
             }
             if m.kind == LayoutKind::Sphincter {
                 let ax = m
                     .semi_axes_cm
                     .ok_or_else(|| bad("semi_axes_cm is required for a sphincter"))?;
-                if ax.iter().any(|v| !(v.is_finite() && *v > 0.0)) {
-                    return Err(bad("semi_axes_cm must be positive"));
+                if ax.iter().any(|v| !(v.is_finite() && *v > 0.0 && *v <= MAX_CM)) {
+                    return Err(bad(&format!("semi_axes_cm must be positive, at most {MAX_CM}")));
+                }
+                if m.normal
+                    .is_some_and(|n| !(n.iter().all(|v| v.is_finite()) && n.iter().any(|v| *v != 0.0)))
+                {
+                    return Err(bad("normal must be finite and not zero"));
                 }
                 if m.fibers < 3 {
                     return Err(bad("a sphincter needs at least 3 fibers"));
@@ -264,14 +301,15 @@ impl MuscleLayout {
             if m.fibers == 0 || m.fibers > 64 {
                 return Err(bad("fibers must be 1-64"));
             }
-            if !(m.head_radius_cm.is_finite() && m.head_radius_cm > 0.0) {
-                return Err(bad("head_radius_cm must be positive"));
+            if !(m.head_radius_cm.is_finite() && m.head_radius_cm > 0.0 && m.head_radius_cm <= MAX_CM) {
+                return Err(bad(&format!("head_radius_cm must be positive, at most {MAX_CM}")));
             }
-            if !(m.max_force.is_finite() && m.max_force >= 0.0) {
-                return Err(bad("max_force must be finite and non-negative"));
+            // Forces add up over fibers, heads and sweeps in f32: a bound keeps them finite.
+            if !(m.max_force.is_finite() && (0.0..=MAX_FORCE).contains(&m.max_force)) {
+                return Err(bad(&format!("max_force must be in [0, {MAX_FORCE}]")));
             }
-            if !(m.spread_cm.is_finite() && m.spread_cm >= 0.0) {
-                return Err(bad("spread_cm must be finite and non-negative"));
+            if !(m.spread_cm.is_finite() && (0.0..=MAX_CM).contains(&m.spread_cm)) {
+                return Err(bad(&format!("spread_cm must be in [0, {MAX_CM}]")));
             }
             if m.midline != m.muscle.is_midline() {
                 return Err(bad(if m.muscle.is_midline() {

@@ -2,6 +2,7 @@
 //! that FACS drives: AU notation or a timeline, through the facs tables, to muscle status, to skin.
 
 pub mod build;
+pub mod check;
 pub mod drive;
 pub mod estimate;
 pub mod layout;
@@ -67,6 +68,9 @@ pub enum RigError {
     /// The muscle layout is unusable.
     #[error(transparent)]
     Layout(#[from] LayoutError),
+    /// The mesh breaks an invariant or a size limit (see [`check::check_input`]).
+    #[error("mesh: {0}")]
+    Mesh(String),
     /// The landmarks do not fit the mesh.
     #[error("landmarks: {0}")]
     Landmarks(String),
