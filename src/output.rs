@@ -137,9 +137,10 @@ impl OutputSet {
     }
 
     /// Adds the folder `path` (named by `flag` in messages) that the run fills; returns where
-    /// to write its files until the commit. Refused: a path that exists and is not a folder,
-    /// a folder holding files animate does not write, a folder holding an input, a folder
-    /// inside (or around) another output folder. The same folder given twice is one folder.
+    /// to write its files until the commit. Refused: a path that exists and is not a folder, a
+    /// folder holding an input, a folder inside (or around) another output folder (and, by
+    /// [`OutputSet::check_contents`], a folder holding files animate does not write). The same
+    /// folder given twice is one folder.
     pub fn dir(&mut self, flag: &str, path: &Path) -> Result<PathBuf, AnimateError> {
         let target = resolve(path);
         let shown = path.display();
@@ -170,23 +171,7 @@ impl OutputSet {
             Ok(meta) if !meta.is_dir() => {
                 return Err(Self::refuse(format!("{flag} {shown} exists and is not a folder")));
             }
-            Ok(_) => {
-                let entries = std::fs::read_dir(&target)
-                    .map_err(|e| Self::refuse(format!("{flag} {shown}: cannot list the folder: {e}")))?;
-                for entry in entries.flatten() {
-                    let n = entry.file_name();
-                    let n = n.to_string_lossy();
-                    let is_file = entry.file_type().is_ok_and(|t| t.is_file());
-                    if !is_file || !written_by_animate(&n) {
-                        return Err(Self::refuse(format!(
-                            "{flag} {shown} holds `{}`, which animate did not write: give an empty or new folder \
-                             (a previous run's frames are replaced whole)",
-                            face::error::clip(&n)
-                        )));
-                    }
-                }
-            }
-            Err(_) => {}
+            _ => {}
         }
         let name = name.to_string_lossy();
         remove_stale(parent, &format!(".{name}.animate-"));
@@ -268,9 +253,38 @@ impl OutputSet {
         Ok(temp)
     }
 
+    /// Checks that every output folder that exists holds only what animate writes (a previous
+    /// run's set, or files this run writes there): a folder of the user's is never replaced.
+    /// Call after every output is added; [`OutputSet::create`] calls it again.
+    pub fn check_contents(&self) -> Result<(), AnimateError> {
+        for d in &self.dirs {
+            let Ok(entries) = std::fs::read_dir(&d.target) else {
+                continue;
+            };
+            for entry in entries.flatten() {
+                let n = entry.file_name();
+                let n = n.to_string_lossy();
+                let is_file = entry.file_type().is_ok_and(|t| t.is_file());
+                let ours =
+                    written_by_animate(&n) || self.files.iter().any(|f| f.in_dir && f.target == d.target.join(&*n));
+                if !is_file || !ours {
+                    return Err(Self::refuse(format!(
+                        "{} {} holds `{}`, which animate did not write: give an empty or new folder \
+                         (a previous run's set is replaced whole)",
+                        d.flag,
+                        d.target.display(),
+                        face::error::clip(&n)
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// Creates the staging folders (and the targets' parent folders). Call once the inputs are
     /// read and checked: a run refused before this leaves nothing behind.
     pub fn create(&mut self) -> Result<(), AnimateError> {
+        self.check_contents()?;
         for d in &self.dirs {
             std::fs::create_dir_all(&d.staging).map_err(|e| AnimateError::Write {
                 path: d.target.clone(),

@@ -116,7 +116,7 @@ fn output_paths_are_checked_before_any_work() {
     );
     refused(
         "out-holds-user-files",
-        make(&["o/notes.txt"]),
+        make(&["o/", "o/notes.txt"]),
         &["--aus", "12", "--out", "o"],
         "notes.txt",
     );
@@ -136,7 +136,16 @@ fn output_paths_are_checked_before_any_work() {
 
 #[test]
 fn bad_numbers_and_layouts_are_refused_before_any_work() {
-    refused("tiny-fps", nothing, &["--aus", "12", "--fps", "1e-300"], "1e-300");
+    // A flag's value is refused by the argument parser (its own usage message, exit 2).
+    let dir = scratch("tiny-fps");
+    let out = animate(&dir, &["--aus", "12", "--fps", "1e-300", "--gltf", "f.glb"]);
+    assert_eq!(out.status.code(), Some(2), "{}", text(&out));
+    assert!(
+        stderr(&out).contains("1e-300") && stderr(&out).contains("[0.01, 1000]"),
+        "{}",
+        text(&out)
+    );
+    assert!(files_under(&dir).is_empty());
     let layout = hostile("layout_force_overflow.json");
     refused(
         "force-overflow",
@@ -187,7 +196,7 @@ fn hostile_meshes_are_refused_with_one_line() {
         refused(
             name,
             nothing,
-            &["--face", path.to_str().unwrap(), "--aus", "12", "--out", "o"],
+            &["--face", path.to_str().unwrap(), "--aus", "12", "--out", "o", "-q"],
             says,
         );
     }

@@ -418,8 +418,43 @@ fn run(args: &Args) -> Result<()> {
             }
         }
     }
-    // Everything that can be wrong with the input or an output path is checked before a file
-    // is written, and before the GPU is probed.
+    if let Some(g) = &args.gltf {
+        let ext = g.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        if !matches!(ext.as_deref(), Some("glb" | "gltf")) {
+            bail!("--gltf {}: the file name must end in .glb or .gltf", g.display());
+        }
+    }
+    // Every output path is checked before any input is read or any work is done.
+    let mut inputs: Vec<(&str, &Path)> = Vec::new();
+    if args.face != "default" {
+        inputs.push(("--face", Path::new(&args.face)));
+    }
+    for (flag, p) in [
+        ("--landmarks", &args.landmarks),
+        ("--layout", &args.layout),
+        ("--timeline", &args.timeline),
+    ] {
+        if let Some(p) = p {
+            inputs.push((flag, p.as_path()));
+        }
+    }
+    let mut outputs = OutputSet::new(&inputs);
+    let out_dir = outputs.dir("--out", &args.out)?;
+    let obj_dir = args.obj_dir.as_ref().map(|d| outputs.dir("--obj-dir", d)).transpose()?;
+    let sheet_target = match (animating, &args.sheet) {
+        (false, sheet) => Some(sheet.clone().unwrap_or_else(|| args.out.join("fig4.png"))),
+        (true, sheet) => sheet.clone(),
+    };
+    let sheet = sheet_target.as_ref().map(|s| outputs.file("--sheet", s)).transpose()?;
+    let muscles_csv = args
+        .muscles_csv
+        .as_ref()
+        .map(|c| outputs.file("--muscles-csv", c))
+        .transpose()?;
+    let gltf_out = args.gltf.as_ref().map(|g| outputs.file("--gltf", g)).transpose()?;
+    outputs.check_contents()?;
+
+    // The animation input, then the head: read and checked before the GPU is probed.
     let plan = match (&args.aus, &args.timeline) {
         (Some(aus), _) => Some(FramePlan::ramp(
             &parse_aus(aus)?,
@@ -438,39 +473,6 @@ fn run(args: &Args) -> Result<()> {
         }
         (None, None) => None,
     };
-    if let Some(g) = &args.gltf {
-        let ext = g.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-        if !matches!(ext.as_deref(), Some("glb" | "gltf")) {
-            bail!("--gltf {}: the file name must end in .glb or .gltf", g.display());
-        }
-    }
-    let mut inputs: Vec<(&str, &Path)> = Vec::new();
-    if args.face != "default" {
-        inputs.push(("--face", Path::new(&args.face)));
-    }
-    for (flag, p) in [
-        ("--landmarks", &args.landmarks),
-        ("--layout", &args.layout),
-        ("--timeline", &args.timeline),
-    ] {
-        if let Some(p) = p {
-            inputs.push((flag, p.as_path()));
-        }
-    }
-    let mut outputs = OutputSet::new(&inputs);
-    let out_dir = outputs.dir("--out", &args.out)?;
-    let obj_dir = args.obj_dir.as_ref().map(|d| outputs.dir("--obj-dir", d)).transpose()?;
-    let sheet_target = match (&plan, &args.sheet) {
-        (None, sheet) => Some(sheet.clone().unwrap_or_else(|| args.out.join("fig4.png"))),
-        (Some(_), sheet) => sheet.clone(),
-    };
-    let sheet = sheet_target.as_ref().map(|s| outputs.file("--sheet", s)).transpose()?;
-    let muscles_csv = args
-        .muscles_csv
-        .as_ref()
-        .map(|c| outputs.file("--muscles-csv", c))
-        .transpose()?;
-    let gltf_out = args.gltf.as_ref().map(|g| outputs.file("--gltf", g)).transpose()?;
 
     let loaded = load_inputs(args)?;
     let (backend, notice) = solver_backend(args.backend)?;

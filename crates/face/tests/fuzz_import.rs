@@ -149,15 +149,48 @@ fn decode_data_uri(uri: &str) -> Vec<u8> {
 #[test]
 fn fuzz_glb() {
     let dir = scratch("glb");
-    let seeds: Vec<Vec<u8>> = gltf_seeds().iter().take(6).map(|j| glb_from(j)).collect();
-    // The seed GLB loads: the container is right, the mutations do the damage.
     let path = dir.join("input.glb");
-    std::fs::write(&path, &seeds[0]).unwrap();
+    // The seed GLB loads: the container is right, the mutations do the damage.
+    std::fs::write(&path, glb_from(&fixture("triangle.gltf"))).unwrap();
     assert_eq!(load_checked(&path), Ok(3));
+    // Mutated JSON documents wrapped in a well-formed container (the deep checks), and
+    // mutated containers (the chunk checks).
+    let mut seeds = gltf_seeds();
+    seeds.truncate(6);
+    seeds.extend(gltf_seeds().iter().take(2).map(|j| glb_from(j)));
     fuzz("glb", &seeds, budget(2_000), limits::MAX_VERTICES, |bytes| {
-        std::fs::write(&path, bytes).unwrap();
+        let glb = if bytes.starts_with(b"glTF") {
+            bytes.to_vec()
+        } else {
+            wrap_glb(bytes)
+        };
+        std::fs::write(&path, glb).unwrap();
         load_checked(&path)
     });
+}
+
+/// `json` (any bytes) as the JSON chunk of a GLB whose BIN chunk is the triangle's buffer.
+fn wrap_glb(json: &[u8]) -> Vec<u8> {
+    let mut json = json.to_vec();
+    while json.len() % 4 != 0 {
+        json.push(b' ');
+    }
+    let triangle: serde_json::Value = serde_json::from_slice(&fixture("triangle.gltf")).unwrap();
+    let mut bin = decode_data_uri(triangle["buffers"][0]["uri"].as_str().unwrap());
+    while bin.len() % 4 != 0 {
+        bin.push(0);
+    }
+    let total = 12 + 8 + json.len() + 8 + bin.len();
+    let mut out = b"glTF".to_vec();
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
 }
 
 #[test]

@@ -90,8 +90,135 @@ const TOKENS: &[&str] = &[
     "\u{10FFFF}",
 ];
 
-/// One to four random edits of `input`, sometimes spliced with `other`.
+/// Numbers that break readers of structured files: counts, indices, offsets, strides,
+/// component types (5120-5126), targets, edge floats.
+const NUMBERS: &[f64] = &[
+    -1.0,
+    0.0,
+    1.0,
+    2.0,
+    3.0,
+    4.0,
+    7.0,
+    12.5,
+    36.0,
+    67.0,
+    68.0,
+    255.0,
+    65535.0,
+    4294967295.0,
+    1e9,
+    1e23,
+    1e308,
+    -1e308,
+    5120.0,
+    5121.0,
+    5122.0,
+    5123.0,
+    5125.0,
+    5126.0,
+    34962.0,
+    0.1,
+];
+
+/// A random edit of `input`: a structural one (a value of the JSON tree replaced, removed or
+/// duplicated, or grafted from `other`) half the time when `input` is JSON, else [`mutate_bytes`].
 pub fn mutate(rng: &mut Rng, input: &[u8], other: &[u8]) -> Vec<u8> {
+    if rng.below(2) == 0
+        && let Ok(mut tree) = serde_json::from_slice::<serde_json::Value>(input)
+    {
+        let graft = serde_json::from_slice::<serde_json::Value>(other).ok();
+        for _ in 0..1 + rng.below(3) {
+            mutate_tree(rng, &mut tree, graft.as_ref());
+        }
+        return serde_json::to_vec(&tree).unwrap_or_default();
+    }
+    mutate_bytes(rng, input, other)
+}
+
+/// Every node of `tree`, as JSON pointers.
+fn pointers(tree: &serde_json::Value, at: String, out: &mut Vec<String>) {
+    match tree {
+        serde_json::Value::Array(items) => {
+            for (k, v) in items.iter().enumerate() {
+                pointers(v, format!("{at}/{k}"), out);
+            }
+        }
+        serde_json::Value::Object(map) => {
+            for (k, v) in map {
+                pointers(v, format!("{at}/{}", k.replace('~', "~0").replace('/', "~1")), out);
+            }
+        }
+        _ => {}
+    }
+    out.push(at);
+}
+
+fn mutate_tree(rng: &mut Rng, tree: &mut serde_json::Value, graft: Option<&serde_json::Value>) {
+    use serde_json::Value;
+    let mut all = Vec::new();
+    pointers(tree, String::new(), &mut all);
+    let at = all[rng.below(all.len())].clone();
+    let Some(node) = tree.pointer_mut(&at) else {
+        return;
+    };
+    match rng.below(7) {
+        0 | 1 => *node = NUMBERS[rng.below(NUMBERS.len())].into(),
+        2 => {
+            *node = match rng.below(5) {
+                0 => Value::Null,
+                1 => Value::String(TOKENS[rng.below(TOKENS.len())].into()),
+                2 => Value::Array(Vec::new()),
+                3 => Value::Object(Default::default()),
+                _ => Value::Bool(rng.below(2) == 0),
+            }
+        }
+        3 => match node {
+            Value::Array(items) if !items.is_empty() => {
+                let k = rng.below(items.len());
+                items.remove(k);
+            }
+            Value::Object(map) if !map.is_empty() => {
+                let key = map.keys().nth(rng.below(map.len())).cloned().unwrap_or_default();
+                map.remove(&key);
+            }
+            _ => *node = Value::Null,
+        },
+        4 => {
+            if let Value::Array(items) = node
+                && !items.is_empty()
+            {
+                let copy = items[rng.below(items.len())].clone();
+                for _ in 0..1 + rng.below(4) {
+                    items.push(copy.clone());
+                }
+            }
+        }
+        5 => {
+            if let Some(g) = graft {
+                let mut theirs = Vec::new();
+                pointers(g, String::new(), &mut theirs);
+                if let Some(v) = g.pointer(&theirs[rng.below(theirs.len())]) {
+                    *node = v.clone();
+                }
+            }
+        }
+        _ => {
+            if let Value::Number(n) = node {
+                let v = n.as_f64().unwrap_or(0.0);
+                *node = match rng.below(4) {
+                    0 => (v + 1.0).into(),
+                    1 => (v - 1.0).into(),
+                    2 => (v * 2.0).into(),
+                    _ => (-v).into(),
+                };
+            }
+        }
+    }
+}
+
+/// One to four random byte edits of `input`, sometimes spliced with `other`.
+pub fn mutate_bytes(rng: &mut Rng, input: &[u8], other: &[u8]) -> Vec<u8> {
     let mut out = input.to_vec();
     for _ in 0..1 + rng.below(4) {
         let len = out.len();
