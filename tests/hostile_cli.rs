@@ -350,3 +350,40 @@ fn an_imported_head_reports_loading_and_rigging_as_plain_lines() {
         "no terminal escapes when stderr is not a terminal:\n{err}"
     );
 }
+
+#[test]
+fn landmarks_that_are_no_face_are_refused_before_the_gpu_is_probed() {
+    let head = tension::face::generate_head(&tension::face::HeadParams::default(), 1500).unwrap();
+    let swapped: Vec<u32> = (0..68)
+        .map(|i| head.landmarks.0[tension::face::Landmarks68::mirror(i)])
+        .collect();
+    for (name, ids, says) in [
+        ("swapped", swapped, "swapped"),
+        ("one-vertex", vec![7; 68], "one point"),
+    ] {
+        let setup = |dir: &Path| {
+            tension::face::save_obj(&head.mesh, &dir.join("head.obj")).unwrap();
+            std::fs::write(
+                dir.join("head.json"),
+                serde_json::json!({ "landmarks68": ids }).to_string(),
+            )
+            .unwrap();
+        };
+        refused(
+            name,
+            setup,
+            &[
+                "--face",
+                "head.obj",
+                "--landmarks",
+                "head.json",
+                "--aus",
+                "12",
+                "--out",
+                "o",
+                "-q",
+            ],
+            says,
+        );
+    }
+}

@@ -326,6 +326,13 @@ fn load_inputs(args: &Args) -> Result<Loaded> {
             path.display()
         );
     };
+    // Checked here as well as by the rig, so that bad landmarks fail before the GPU is probed.
+    landmarks.check_geometry(&imported.mesh.positions).map_err(|why| {
+        anyhow::anyhow!(
+            "{}: the 68 landmarks do not describe a face: {why}",
+            landmark_source(args)
+        )
+    })?;
     say(
         args,
         format!(
@@ -336,6 +343,14 @@ fn load_inputs(args: &Args) -> Result<Loaded> {
         ),
     );
     Ok(Loaded::Imported(imported.mesh, landmarks, layout))
+}
+
+/// Where the landmarks came from, for messages.
+fn landmark_source(args: &Args) -> String {
+    match &args.landmarks {
+        Some(l) => l.display().to_string(),
+        None => format!("{} (extras landmarks68)", args.face),
+    }
 }
 
 fn rig(args: &Args, loaded: Loaded, backend: tension::core::Backend) -> Result<Head> {

@@ -161,17 +161,6 @@ pub enum ImportError {
         /// The mesh's vertex count.
         vertex_count: usize,
     },
-    /// The landmarks name vertices that cannot be a face's 68 points (all on one vertex, the
-    /// subject's left and right swapped, ...).
-    #[error("{path}: {place}: the landmarks do not describe a face: {why}")]
-    LandmarkGeometry {
-        /// The file the landmarks came from.
-        path: PathBuf,
-        /// Where the list is.
-        place: Place,
-        /// What is wrong with them.
-        why: String,
-    },
     /// The file is not a regular file (a device, a FIFO, a folder), or is larger than this
     /// reader accepts.
     #[error("{path}: {why}")]

@@ -266,22 +266,33 @@ fn head_files(name: &str, ids: &[u32]) -> (PathBuf, PathBuf) {
 #[test]
 fn landmarks_on_one_vertex_or_with_sides_swapped_are_refused_with_the_reason() {
     let head = generate_head(&HeadParams::default(), 1500).unwrap();
-    let (obj, lm) = head_files("one-vertex", &[0; 68]);
-    let err = load_head(&obj, Some(&lm)).unwrap_err();
-    assert!(
-        matches!(&err, ImportError::LandmarkGeometry { why, .. } if why.contains("one point")),
-        "{err:?}"
-    );
     let swapped: Vec<u32> = (0..68).map(|i| head.landmarks.0[Landmarks68::mirror(i)]).collect();
-    let (obj, lm) = head_files("swapped", &swapped);
-    let err = load_head(&obj, Some(&lm)).unwrap_err();
-    assert!(
-        matches!(&err, ImportError::LandmarkGeometry { why, .. } if why.contains("swapped")),
-        "{err:?}"
-    );
+    for (name, ids, says) in [
+        ("one-vertex", vec![0; 68], "one point"),
+        ("swapped", swapped, "swapped"),
+    ] {
+        let (obj, lm) = head_files(name, &ids);
+        // The file reads (the ids are in range); the rig refuses it, saying why.
+        let imported = load_head(&obj, Some(&lm)).unwrap();
+        let landmarks = imported.landmarks.unwrap();
+        let why = landmarks.check_geometry(&imported.mesh.positions).unwrap_err();
+        assert!(why.contains(says), "{name}: {why}");
+        let err = rig(&imported.mesh, &landmarks).unwrap_err();
+        assert!(
+            matches!(&err, RigError::Landmarks(w) if w.contains(says)),
+            "{name}: {err:?}"
+        );
+    }
     // The true landmarks pass.
     let (obj, lm) = head_files("true", &head.landmarks.0);
-    assert!(load_head(&obj, Some(&lm)).is_ok());
+    let imported = load_head(&obj, Some(&lm)).unwrap();
+    assert!(
+        imported
+            .landmarks
+            .unwrap()
+            .check_geometry(&imported.mesh.positions)
+            .is_ok()
+    );
 }
 
 #[test]
@@ -381,4 +392,20 @@ fn layout_errors_name_top_level_fields_plainly_and_forces_are_bounded() {
         .unwrap_err()
         .to_string();
     assert!(text.contains("muscles[0]") && text.contains("max_force"), "{text}");
+}
+
+#[test]
+fn the_ict_reference_head_passes_the_landmark_checks() {
+    let Some(dir) = std::env::var_os("TENSION_FACES_DIR").map(PathBuf::from) else {
+        println!("the_ict_reference_head_passes_the_landmark_checks: skipped: TENSION_FACES_DIR is not set");
+        return;
+    };
+    let head = load_head(
+        &dir.join("ict-facekit/ict_skin_face_headneck.obj"),
+        Some(&dir.join("ict-facekit/landmarks.json")),
+    )
+    .unwrap();
+    let landmarks = head.landmarks.unwrap();
+    landmarks.check_geometry(&head.mesh.positions).unwrap();
+    face::rig::check::check_input(&RigInput::new(&head.mesh, &landmarks)).unwrap();
 }

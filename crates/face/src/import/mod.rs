@@ -83,7 +83,8 @@ pub struct ImportedHead {
 ///
 /// With `landmarks`, the 68 landmarks are read from that JSON file (see
 /// [`load_landmarks_json`]) and override any in the glTF extras; without, a glTF's extras are
-/// used if present and an OBJ has none.
+/// used if present and an OBJ has none. The ids are checked against the vertex count here;
+/// whether they describe a face ([`Landmarks68::check_geometry`]) is checked by the rig.
 pub fn load_head(path: &Path, landmarks: Option<&Path>) -> Result<ImportedHead, ImportError> {
     let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let mut head = match extension.as_deref() {
@@ -98,20 +99,8 @@ pub fn load_head(path: &Path, landmarks: Option<&Path>) -> Result<ImportedHead, 
             });
         }
     };
-    let (place_path, place) = match landmarks {
-        Some(json) => {
-            head.landmarks = Some(load_landmarks_json(json, head.mesh.vertex_count())?);
-            (json, "landmarks68")
-        }
-        None => (path, "extras landmarks68"),
-    };
-    if let Some(lm) = &head.landmarks {
-        lm.check_geometry(&head.mesh.positions)
-            .map_err(|why| ImportError::LandmarkGeometry {
-                path: place_path.to_path_buf(),
-                place: Place::Item(place.into()),
-                why,
-            })?;
+    if let Some(json) = landmarks {
+        head.landmarks = Some(load_landmarks_json(json, head.mesh.vertex_count())?);
     }
     Ok(head)
 }

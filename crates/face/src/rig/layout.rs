@@ -142,6 +142,14 @@ pub const MAX_LID_CM: f32 = 5.0;
 /// Largest layout file, bytes.
 pub const MAX_LAYOUT_FILE_BYTES: u64 = 16 << 20;
 
+fn invalid_text(file: &str, entry: usize, muscle: &str, why: &str) -> String {
+    if entry == usize::MAX {
+        format!("{file}: {why}")
+    } else {
+        format!("{file}: muscles[{entry}] ({muscle}): {why}")
+    }
+}
+
 fn face_clip(text: &str) -> String {
     crate::error::clip(text)
 }
@@ -169,20 +177,13 @@ pub enum LayoutError {
         /// serde's message, which names the field.
         message: String,
     },
-    /// A top-level field (format, scale, jaw, lids, the number of entries) is out of range.
-    #[error("{file}: {why}")]
-    InvalidField {
-        /// The file.
-        file: String,
-        /// What is wrong, naming the field.
-        why: String,
-    },
-    /// A value of a muscle entry is out of range.
-    #[error("{file}: muscles[{entry}] ({muscle}): {why}")]
+    /// A value is out of range: of a muscle entry, or (`entry` = `usize::MAX`, printed as
+    /// `file: why`) of a top-level field or the file itself.
+    #[error("{}", invalid_text(file, *entry, muscle, why))]
     Invalid {
         /// The file.
         file: String,
-        /// Entry index.
+        /// Entry index, or `usize::MAX` for top-level fields (not printed).
         entry: usize,
         /// The muscle's name.
         muscle: String,
@@ -201,13 +202,23 @@ impl MuscleLayout {
     pub fn load(path: &Path) -> Result<MuscleLayout, LayoutError> {
         let bytes = crate::import::read_regular_file(path, MAX_LAYOUT_FILE_BYTES).map_err(|e| match e {
             crate::ImportError::Io { path, source } => LayoutError::Io { path, source },
-            other => LayoutError::InvalidField {
+            crate::ImportError::NotReadable { why, .. } => LayoutError::Invalid {
                 file: path.display().to_string(),
+                entry: usize::MAX,
+                muscle: String::new(),
+                why,
+            },
+            other => LayoutError::Invalid {
+                file: path.display().to_string(),
+                entry: usize::MAX,
+                muscle: String::new(),
                 why: other.to_string(),
             },
         })?;
-        let text = String::from_utf8(bytes).map_err(|e| LayoutError::InvalidField {
+        let text = String::from_utf8(bytes).map_err(|e| LayoutError::Invalid {
             file: path.display().to_string(),
+            entry: usize::MAX,
+            muscle: String::new(),
             why: format!("not UTF-8 text (at byte {})", e.utf8_error().valid_up_to()),
         })?;
         Self::from_json_str(&text, &path.display().to_string())
@@ -226,7 +237,12 @@ impl MuscleLayout {
     }
 
     fn validate(&self, file: &str) -> Result<(), LayoutError> {
-        let top = |why: String| LayoutError::InvalidField { file: file.into(), why };
+        let top = |why: String| LayoutError::Invalid {
+            file: file.into(),
+            entry: usize::MAX,
+            muscle: String::new(),
+            why,
+        };
         if self.muscles.len() > MAX_ENTRIES {
             return Err(top(format!(
                 "muscles lists {} entries, more than the limit of {MAX_ENTRIES}",
