@@ -297,7 +297,7 @@ struct Head {
 /// The head and layout as read and checked, before anything is rigged (or a GPU probed).
 enum Loaded {
     Generated(Box<tension::face::GeneratedHead>, MuscleLayout),
-    Imported(tension::face::Mesh, tension::face::Landmarks68, MuscleLayout),
+    Imported(Box<(tension::face::Mesh, tension::face::Landmarks68)>, MuscleLayout),
 }
 
 fn load_inputs(args: &Args) -> Result<Loaded> {
@@ -342,7 +342,7 @@ fn load_inputs(args: &Args) -> Result<Loaded> {
             t.elapsed().as_secs_f64()
         ),
     );
-    Ok(Loaded::Imported(imported.mesh, landmarks, layout))
+    Ok(Loaded::Imported(Box::new((imported.mesh, landmarks)), layout))
 }
 
 /// Where the landmarks came from, for messages.
@@ -376,7 +376,8 @@ fn rig(args: &Args, loaded: Loaded, backend: tension::core::Backend) -> Result<H
                 eyes,
             }
         }
-        Loaded::Imported(mesh, landmarks, layout) => {
+        Loaded::Imported(imported, layout) => {
+            let (mesh, landmarks) = *imported;
             say(args, format!("rigging {} vertices", mesh.vertex_count()));
             let mut face = Face::new(RigInput::new(&mesh, &landmarks), &layout, &RigConfig::default(), solver)
                 .with_context(|| format!("rigging {}", args.face))?;

@@ -103,14 +103,17 @@ fn fuzz_gltf() {
 fn glb_from(json: &[u8]) -> Vec<u8> {
     let mut doc: serde_json::Value = serde_json::from_slice(json).unwrap();
     let uri = doc["buffers"][0]["uri"].as_str().unwrap_or("").to_string();
-    let bin = decode_data_uri(&uri);
     doc["buffers"][0].as_object_mut().unwrap().remove("uri");
-    let mut json = serde_json::to_vec(&doc).unwrap();
-    while json.len() % 4 != 0 {
+    container(&serde_json::to_vec(&doc).unwrap(), decode_data_uri(&uri))
+}
+
+/// A GLB of a JSON chunk and a BIN chunk, lengths and padding right.
+fn container(json: &[u8], mut bin: Vec<u8>) -> Vec<u8> {
+    let mut json = json.to_vec();
+    while !json.len().is_multiple_of(4) {
         json.push(b' ');
     }
-    let mut bin = bin;
-    while bin.len() % 4 != 0 {
+    while !bin.len().is_multiple_of(4) {
         bin.push(0);
     }
     let total = 12 + 8 + json.len() + 8 + bin.len();
@@ -171,26 +174,8 @@ fn fuzz_glb() {
 
 /// `json` (any bytes) as the JSON chunk of a GLB whose BIN chunk is the triangle's buffer.
 fn wrap_glb(json: &[u8]) -> Vec<u8> {
-    let mut json = json.to_vec();
-    while json.len() % 4 != 0 {
-        json.push(b' ');
-    }
     let triangle: serde_json::Value = serde_json::from_slice(&fixture("triangle.gltf")).unwrap();
-    let mut bin = decode_data_uri(triangle["buffers"][0]["uri"].as_str().unwrap());
-    while bin.len() % 4 != 0 {
-        bin.push(0);
-    }
-    let total = 12 + 8 + json.len() + 8 + bin.len();
-    let mut out = b"glTF".to_vec();
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(&json);
-    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
-    out.extend_from_slice(b"BIN\0");
-    out.extend_from_slice(&bin);
-    out
+    container(json, decode_data_uri(triangle["buffers"][0]["uri"].as_str().unwrap()))
 }
 
 #[test]
