@@ -174,6 +174,13 @@ fn messages_say_each_cause_once_and_clip_long_input() {
     assert_eq!(err.matches("No such file").count(), 1, "{err}");
     let err = refused("missing-timeline", nothing, &["--timeline", "nope.json"], "nope.json");
     assert_eq!(err.matches("No such file").count(), 1, "{err}");
+    let err = refused(
+        "missing-face",
+        nothing,
+        &["--face", "nope.obj", "--aus", "12", "-q"],
+        "nope.obj",
+    );
+    assert_eq!(err.matches("No such file").count(), 1, "{err}");
     let long = vec!["12"; 10_000].join("+");
     let err = refused("long-notation", nothing, &["--aus", &long], "notation");
     assert!(err.len() < 400, "{} bytes echoed", err.len());

@@ -18,9 +18,37 @@ pub(crate) fn parse_value(document: &'static str, text: &str) -> Result<Value, J
     })
 }
 
-/// Reads a file to a string, reporting the path on failure.
+/// Largest file the crate's readers accept (JSON documents, OpenFace CSVs): 256 MiB.
+pub(crate) const MAX_FILE_BYTES: u64 = 256 << 20;
+
+/// Reads a regular file of at most [`MAX_FILE_BYTES`] as UTF-8 text (never a device, pipe or
+/// folder, which could block or never end).
+pub(crate) fn read_text(path: &Path) -> std::io::Result<String> {
+    use std::io::Read;
+    let meta = std::fs::metadata(path)?;
+    if !meta.is_file() {
+        return Err(std::io::Error::other(
+            "not a regular file (a folder, device or pipe is never read)",
+        ));
+    }
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)?
+        .take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(std::io::Error::other(format!("larger than {MAX_FILE_BYTES} bytes")));
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        std::io::Error::new(
+            std::io::ErrorKind::InvalidData,
+            format!("not UTF-8 text (at byte {})", e.utf8_error().valid_up_to()),
+        )
+    })
+}
+
+/// Reads a file to a string (see [`read_text`]), reporting the path on failure.
 pub(crate) fn read_file(document: &'static str, path: &Path) -> Result<String, JsonError> {
-    std::fs::read_to_string(path).map_err(|source| JsonError::Io {
+    read_text(path).map_err(|source| JsonError::Io {
         document,
         path: path.to_path_buf(),
         source,

@@ -316,7 +316,7 @@ fn parse(text: &str) -> Result<AuSet, NotationError> {
 /// One term: an emotion name or `[L|R|U][AU]number[A-E]`.
 fn parse_term(term: &str, offset: usize) -> Result<Vec<AuScore>, NotationError> {
     let bad = |reason| NotationError::BadToken {
-        token: term.to_string(),
+        token: clip(term),
         offset,
         reason,
     };

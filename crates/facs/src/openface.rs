@@ -279,7 +279,7 @@ impl OpenFaceRecording {
 
     /// Reads a CSV file strictly.
     pub fn load(path: &Path) -> Result<OpenFaceRecording, OpenFaceError> {
-        let text = std::fs::read_to_string(path).map_err(|source| OpenFaceError::Io {
+        let text = crate::json::read_text(path).map_err(|source| OpenFaceError::Io {
             path: path.to_path_buf(),
             source,
         })?;

@@ -53,3 +53,15 @@ fn a_10k_term_notation_is_refused_by_length_and_a_long_term_is_clipped() {
     let text = AuSet::parse(&term).unwrap_err().to_string();
     assert!(text.len() < 200 && text.contains("4000 bytes in all"), "{text}");
 }
+
+#[cfg(unix)]
+#[test]
+fn devices_and_folders_are_never_read_as_timelines_or_recordings() {
+    use std::path::Path;
+    for path in ["/dev/zero", "/dev/urandom", "/"] {
+        let err = facs::Timeline::load(Path::new(path)).unwrap_err();
+        assert!(err.to_string().contains("not a regular file"), "{path}: {err}");
+        let err = OpenFaceRecording::load(Path::new(path)).unwrap_err();
+        assert!(err.to_string().contains("not a regular file"), "{path}: {err}");
+    }
+}
