@@ -19,8 +19,9 @@ use crate::mesh::Mesh;
 /// The documented size limits of the importers: larger input is refused with
 /// [`ImportError::TooLarge`] before it is read in full, so a hostile file cannot exhaust memory.
 pub mod limits {
-    /// Most vertices a head may have (after merging a glTF's primitives). Rigging and baking
-    /// time grow linearly with it: about a minute per 100k vertices on two cores.
+    /// Most vertices a head may have (after merging a glTF's primitives). Rigging, solving and
+    /// baking time grow with it: far fewer vertices (the reference heads have about 11k) are
+    /// what the rig is made for.
     pub const MAX_VERTICES: usize = 1_000_000;
     /// Most triangles a head may have.
     pub const MAX_TRIANGLES: usize = 4_000_000;
