@@ -88,9 +88,19 @@ impl FramePlan {
             _ if whole.is_finite() && whole <= MAX_FRAMES as f64 => whole as usize,
             Some(m) => m,
             None => {
+                let frames = if whole.is_finite() {
+                    format!("{whole:.0}")
+                } else {
+                    "more than 1e308".into()
+                };
                 return Err(AnimateError::FrameLimit(format!(
-                    "the timeline ends at {duration} s: at {fps} frames/s that is {whole:.0} frames, more than the limit \
-                     of {MAX_FRAMES}; give --frames N (at most {MAX_FRAMES}) or a lower --fps"
+                    "the timeline ends at {} s: at {fps} frames/s that is {frames} frames, more than the limit \
+                     of {MAX_FRAMES}; give --frames N (at most {MAX_FRAMES}) or a lower --fps",
+                    if duration < 1e6 {
+                        format!("{duration}")
+                    } else {
+                        format!("{duration:e}")
+                    }
                 )));
             }
         };

@@ -370,7 +370,8 @@ fn remove_stale(folder: &Path, prefix: &str) {
     for entry in entries.flatten() {
         let name = entry.file_name();
         let name = name.to_string_lossy();
-        if !name.starts_with(prefix) {
+        // Also the writers' own temporary files of a temporary file (`..NAME.animate-PID...`).
+        if !(name.starts_with(prefix) || name.strip_prefix('.').is_some_and(|n| n.starts_with(prefix))) {
             continue;
         }
         if pid_in(&name).is_some_and(alive) {

@@ -394,3 +394,31 @@ fn landmarks_that_are_no_face_are_refused_before_the_gpu_is_probed() {
         );
     }
 }
+
+#[test]
+fn stale_temporary_files_beside_an_output_file_are_removed_and_live_ones_kept() {
+    use tension::output::OutputSet;
+    let dir = scratch("stale-files");
+    let dead = 4_000_000_000u32;
+    let live = std::process::id();
+    for name in [
+        format!(".sheet.png.animate-{dead}.png"),
+        format!("..sheet.png.animate-{dead}.png.tmp{dead}"),
+        format!(".sheet.png.animate-{live}.png.keep"),
+        "sheet.png.notes".to_string(),
+    ] {
+        std::fs::write(dir.join(name), "x").unwrap();
+    }
+    let mut set = OutputSet::new(&[]);
+    set.file("--sheet", &dir.join("sheet.png")).unwrap();
+    drop(set);
+    let mut left = frames_in(&dir);
+    left.sort();
+    assert_eq!(
+        left,
+        [
+            format!(".sheet.png.animate-{live}.png.keep"),
+            "sheet.png.notes".to_string()
+        ]
+    );
+}

@@ -302,7 +302,7 @@ enum Loaded {
 
 fn load_inputs(args: &Args) -> Result<Loaded> {
     let layout = match &args.layout {
-        Some(l) => MuscleLayout::load(l).with_context(|| format!("muscle layout {}", l.display()))?,
+        Some(l) => MuscleLayout::load(l).context("--layout")?,
         None => MuscleLayout::default_layout()?,
     };
     if args.face == "default" {

@@ -500,6 +500,31 @@ fn accepts(what: &str, ct: ComponentType, ty: Type, normalized: bool) -> bool {
     }
 }
 
+/// The glTF specification's name of a component type.
+fn component_name(ct: ComponentType) -> &'static str {
+    match ct {
+        ComponentType::I8 => "BYTE",
+        ComponentType::U8 => "UNSIGNED_BYTE",
+        ComponentType::I16 => "SHORT",
+        ComponentType::U16 => "UNSIGNED_SHORT",
+        ComponentType::U32 => "UNSIGNED_INT",
+        ComponentType::F32 => "FLOAT",
+    }
+}
+
+/// The glTF specification's name of an accessor type.
+fn type_name(ty: Type) -> &'static str {
+    match ty {
+        Type::Scalar => "SCALAR",
+        Type::Vec2 => "VEC2",
+        Type::Vec3 => "VEC3",
+        Type::Vec4 => "VEC4",
+        Type::Mat2 => "MAT2",
+        Type::Mat3 => "MAT3",
+        Type::Mat4 => "MAT4",
+    }
+}
+
 fn expected(what: &str) -> &'static str {
     match what {
         "POSITION" | "NORMAL" => "VEC3 of FLOAT",
@@ -531,7 +556,9 @@ fn check_accessors(document: &gltf::Document, buffers: &[Vec<u8>], path: &Path) 
                 };
                 if !accepts(what, *ct, *ty, a.normalized) {
                     return Err(bad(format!(
-                        "{ty:?} of {ct:?}{} where this reader needs {}",
+                        "{} of {}{} where this reader needs {}",
+                        type_name(*ty),
+                        component_name(*ct),
                         if a.normalized { " (normalized)" } else { "" },
                         expected(what)
                     )));
