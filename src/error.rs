@@ -3,6 +3,31 @@
 
 use std::path::PathBuf;
 
+/// An error and its causes as one line for a binary to print: each cause said once (typed
+/// errors that print their source already are not followed by it again), and words longer
+/// than 80 characters clipped, so a hostile input is never echoed whole.
+///
+/// ```
+/// let io = std::io::Error::new(std::io::ErrorKind::NotFound, "No such file");
+/// let e = tension::face::ImportError::Io { path: "head.obj".into(), source: io };
+/// assert_eq!(tension::error::one_line(&e), "head.obj: cannot read: No such file");
+/// ```
+pub fn one_line(error: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = String::new();
+    let mut cause = Some(error);
+    while let Some(e) = cause {
+        let s = e.to_string();
+        if !s.is_empty() && !text.contains(&s) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(&s);
+        }
+        cause = e.source();
+    }
+    face::error::clip_words(&text)
+}
+
 /// Why an export or a render could not be done.
 #[derive(Debug, thiserror::Error)]
 pub enum AnimateError {

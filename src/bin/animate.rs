@@ -203,27 +203,10 @@ fn main() -> ExitCode {
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("animate: error: {}", message(&e));
+            eprintln!("animate: error: {}", tension::error::one_line(e.as_ref()));
             ExitCode::FAILURE
         }
     }
-}
-
-/// The error and its causes on one line, each said once (typed errors that already print
-/// their source are not followed by it again), long words clipped.
-fn message(e: &anyhow::Error) -> String {
-    let mut text = String::new();
-    for cause in e.chain() {
-        let s = cause.to_string();
-        if s.is_empty() || text.contains(&s) {
-            continue;
-        }
-        if !text.is_empty() {
-            text.push_str(": ");
-        }
-        text.push_str(&s);
-    }
-    tension::face::error::clip_words(&text)
 }
 
 /// Progress as plain lines, at most one every few seconds, where stderr is not a terminal
