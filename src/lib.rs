@@ -13,8 +13,9 @@
 //! [`render_face`] (drawing a [`Face`]), [`pipeline`] (solve, render and encode overlapped on
 //! three threads), [`animation`] (AU ramps and timelines as per-frame intensities), [`fig4`] (the
 //! paper's Fig. 4 series), [`bake`] (morph targets and the glTF for other engines), [`sheet`]
-//! (labelled contact sheets), [`font`] (the built-in bitmap font of the labels) and [`output`] (a
-//! run's outputs checked first, staged, and swapped in whole).
+//! (labelled contact sheets), [`font`] (the built-in bitmap font of the labels), [`output`] (a
+//! run's outputs checked first, staged, and swapped in whole) and [`progress`] (bars, or plain
+//! lines where stderr is not a terminal).
 
 pub use facs;
 pub use tension_core as core;
@@ -30,6 +31,7 @@ pub mod fig4;
 pub mod font;
 pub mod output;
 pub mod pipeline;
+pub mod progress;
 pub mod render_face;
 pub mod sheet;
 

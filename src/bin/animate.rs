@@ -6,14 +6,13 @@
 //! OpenFace CSV. Frames go to `--out` as `frame_0000.png`, ... plus `landmarks2d.json`; a contact
 //! sheet, a glTF with morph targets, OBJs per frame and the muscle status CSV on request.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, ValueEnum};
-use indicatif::{ProgressBar, ProgressStyle};
+use tension::progress::bar;
 
 use tension::animation::{DEFAULT_RESOLUTION, FramePlan, load_timeline, parse_aus, solve_plan};
 use tension::bake::{bake_pose_count, bake_targets, target_weights};
@@ -209,55 +208,6 @@ fn main() -> ExitCode {
     }
 }
 
-/// Progress as plain lines, at most one every few seconds, where stderr is not a terminal
-/// (a log file or CI), so a long load, rig or bake is never silent.
-#[derive(Debug)]
-struct PlainLines {
-    last: std::sync::Mutex<Option<(Instant, String)>>,
-}
-
-impl indicatif::TermLike for PlainLines {
-    fn width(&self) -> u16 {
-        100
-    }
-    fn move_cursor_up(&self, _: usize) -> std::io::Result<()> {
-        Ok(())
-    }
-    fn move_cursor_down(&self, _: usize) -> std::io::Result<()> {
-        Ok(())
-    }
-    fn move_cursor_right(&self, _: usize) -> std::io::Result<()> {
-        Ok(())
-    }
-    fn move_cursor_left(&self, _: usize) -> std::io::Result<()> {
-        Ok(())
-    }
-    fn write_line(&self, s: &str) -> std::io::Result<()> {
-        let line = s.trim();
-        if line.is_empty() {
-            return Ok(());
-        }
-        let mut last = self.last.lock().unwrap_or_else(|p| p.into_inner());
-        let due = last
-            .as_ref()
-            .is_none_or(|(at, text)| at.elapsed().as_secs_f64() >= 5.0 && text != line);
-        if due {
-            eprintln!("{line}");
-            *last = Some((Instant::now(), line.to_string()));
-        }
-        Ok(())
-    }
-    fn write_str(&self, s: &str) -> std::io::Result<()> {
-        self.write_line(s)
-    }
-    fn clear_line(&self) -> std::io::Result<()> {
-        Ok(())
-    }
-    fn flush(&self) -> std::io::Result<()> {
-        Ok(())
-    }
-}
-
 /// A line of progress on stderr unless `--quiet`.
 fn say(args: &Args, line: impl std::fmt::Display) {
     if !args.quiet {
@@ -375,30 +325,6 @@ fn rig(args: &Args, loaded: Loaded, backend: tension::core::Backend) -> Result<H
         }
     };
     Ok(head)
-}
-
-fn bar(len: usize, what: &str, quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let pb = if std::io::stderr().is_terminal() {
-        ProgressBar::new(len as u64)
-    } else {
-        let plain = PlainLines {
-            last: std::sync::Mutex::new(None),
-        };
-        ProgressBar::with_draw_target(
-            Some(len as u64),
-            indicatif::ProgressDrawTarget::term_like_with_hz(Box::new(plain), 1),
-        )
-    };
-    pb.set_style(
-        ProgressStyle::with_template("{msg:>10} [{bar:30}] {pos}/{len} {elapsed_precise}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    pb.set_message(what.to_string());
-    pb
 }
 
 fn run(args: &Args) -> Result<()> {
