@@ -1,27 +1,32 @@
 //! The checks a rig input passes before a net is built: the mesh's invariants, the size limits,
 //! landmarks that can be a face, and hints that fit the mesh. Everything else may index freely.
 
-use crate::import::limits;
 use crate::rig::{RigError, RigInput};
 
+/// Most vertices a rig is built for: twice the generated head's largest resolution (imported
+/// heads are bounded lower, by [`crate::import::limits::MAX_VERTICES`]).
+pub const MAX_RIG_VERTICES: usize = 2 * crate::MAX_RESOLUTION;
+/// Most triangles a rig is built for.
+pub const MAX_RIG_TRIANGLES: usize = 4 * MAX_RIG_VERTICES;
+
 /// Checks `input` so that building its net cannot index out of range or divide by a
-/// degenerate face: [`crate::Mesh::validate`], at most [`limits::MAX_VERTICES`] vertices and
-/// [`limits::MAX_TRIANGLES`] triangles, [`crate::Landmarks68::check_geometry`], and lid
+/// degenerate face: [`crate::Mesh::validate`], at most [`MAX_RIG_VERTICES`] vertices and
+/// [`MAX_RIG_TRIANGLES`] triangles, [`crate::Landmarks68::check_geometry`], and lid
 /// margin ids, jaw weights, tissue depths, hinge and eye centres that fit the mesh.
 pub fn check_input(input: &RigInput) -> Result<(), RigError> {
     let mesh = input.mesh;
     let n = mesh.positions.len();
-    if n > limits::MAX_VERTICES {
+    if n > MAX_RIG_VERTICES {
         return Err(RigError::Mesh(format!(
             "{n} vertices: more than the limit of {}",
-            limits::MAX_VERTICES
+            MAX_RIG_VERTICES
         )));
     }
-    if mesh.triangles.len() > limits::MAX_TRIANGLES {
+    if mesh.triangles.len() > MAX_RIG_TRIANGLES {
         return Err(RigError::Mesh(format!(
             "{} triangles: more than the limit of {}",
             mesh.triangles.len(),
-            limits::MAX_TRIANGLES
+            MAX_RIG_TRIANGLES
         )));
     }
     if mesh.triangles.is_empty() {
