@@ -208,6 +208,11 @@ fn fuzz_landmarks_json() {
 #[test]
 fn fuzz_muscle_layout() {
     let seeds = vec![face::rig::layout::DEFAULT_LAYOUT_JSON.as_bytes().to_vec()];
+    // Every layout that reads is also rigged (the net built, not solved) on a small head: a
+    // layout that passes validation must not panic the rig either.
+    let head = face::generate_head(&face::HeadParams::default(), face::MIN_RESOLUTION).unwrap();
+    let input = face::rig::RigInput::generated(&head);
+    let config = face::rig::RigConfig::default();
     fuzz(
         "layout",
         &seeds,
@@ -215,10 +220,9 @@ fn fuzz_muscle_layout() {
         face::rig::layout::MAX_ENTRIES,
         |bytes| {
             let text = String::from_utf8_lossy(bytes);
-            match MuscleLayout::from_json_str(&text, "fuzz.json") {
-                Ok(layout) => Ok(layout.muscles.len()),
-                Err(e) => Err(e.to_string()),
-            }
+            let layout = MuscleLayout::from_json_str(&text, "fuzz.json").map_err(|e| e.to_string())?;
+            face::rig::build_net(&input, &layout, &config).map_err(|e| e.to_string())?;
+            Ok(layout.muscles.len())
         },
     );
 }
