@@ -156,7 +156,7 @@ pub enum ImportError {
         path: PathBuf,
         /// Which entry, e.g. `landmarks68[12]`.
         place: Place,
-        /// The number as written in the file.
+        /// The number as read (e.g. `12.5`, `1e+23`), never truncated to an integer.
         found: String,
         /// The mesh's vertex count.
         vertex_count: usize,
