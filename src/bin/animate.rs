@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::{Parser, ValueEnum};
-use indicatif::{ProgressBar, ProgressStyle};
+use tension::progress::bar;
 
 use tension::animation::{DEFAULT_RESOLUTION, FramePlan, load_timeline, parse_aus, solve_plan};
 use tension::bake::{bake_pose_count, bake_targets, target_weights};
@@ -20,6 +20,7 @@ use tension::face::export::gltf::{GltfScene, MorphTarget, WeightsAnimation, save
 use tension::face::rig::{MuscleLayout, RigConfig, RigInput};
 use tension::face::{Face, Mesh};
 use tension::facs::{IntensityScale, MuscleTable, RigidStatus, muscle_status_csv_header};
+use tension::output::OutputSet;
 use tension::pipeline::{FrameOutputs, export_frames, landmarks_json, write_atomic};
 use tension::render::RenderConfig;
 use tension::sheet::{SheetLayout, contact_sheet};
@@ -176,23 +177,23 @@ struct Size {
 fn parse_size(s: &str) -> Result<Size, String> {
     let (w, h) = s
         .split_once(['x', 'X'])
-        .ok_or_else(|| format!("`{s}` is not WIDTHxHEIGHT (e.g. 512x512)"))?;
+        .ok_or_else(|| format!("`{}` is not WIDTHxHEIGHT (e.g. 512x512)", clip(s)))?;
     let n = |v: &str| {
         v.trim()
             .parse::<u32>()
-            .map_err(|_| format!("`{s}` is not WIDTHxHEIGHT (e.g. 512x512)"))
+            .map_err(|_| format!("`{}` is not WIDTHxHEIGHT (e.g. 512x512)", clip(s)))
     };
     let (width, height) = (n(w)?, n(h)?);
     if width == 0 || height == 0 || width > 8192 || height > 8192 {
-        return Err(format!("`{s}`: width and height must be 1 to 8192 pixels"));
+        return Err(format!("`{}`: width and height must be 1 to 8192 pixels", clip(s)));
     }
     Ok(Size { width, height })
 }
 
 fn parse_fps(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
-        Ok(f) if f.is_finite() && f > 0.0 && f <= 1000.0 => Ok(f),
-        _ => Err(format!("`{s}` is not a frame rate in (0, 1000]")),
+        Ok(f) if f.is_finite() && (0.01..=1000.0).contains(&f) => Ok(f),
+        _ => Err(format!("`{}` is not a frame rate in [0.01, 1000]", clip(s))),
     }
 }
 
@@ -201,10 +202,21 @@ fn main() -> ExitCode {
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("animate: error: {e:#}");
+            eprintln!("animate: error: {}", tension::error::one_line(e.as_ref()));
             ExitCode::FAILURE
         }
     }
+}
+
+/// A line of progress on stderr unless `--quiet`.
+fn say(args: &Args, line: impl std::fmt::Display) {
+    if !args.quiet {
+        eprintln!("{line}");
+    }
+}
+
+fn clip(s: &str) -> String {
+    tension::face::error::clip(s)
 }
 
 /// A head ready to animate: the rigged face, what it draws with, and its mesh (for OBJ and glTF).
@@ -215,84 +227,108 @@ struct Head {
     eyes: Vec<(String, Mesh, Vec<[f32; 3]>)>,
 }
 
-fn load_face(args: &Args, backend: tension::core::Backend) -> Result<Head> {
-    let solver = tension::core::SolverConfig {
-        backend,
-        ..Face::default_solver_config()
+/// The head and layout as read and checked, before anything is rigged (or a GPU probed).
+enum Loaded {
+    Generated(Box<tension::face::GeneratedHead>, MuscleLayout),
+    Imported(Box<(tension::face::Mesh, tension::face::Landmarks68)>, MuscleLayout),
+}
+
+fn load_inputs(args: &Args) -> Result<Loaded> {
+    let layout = match &args.layout {
+        Some(l) => MuscleLayout::load(l).context("--layout")?,
+        None => MuscleLayout::default_layout()?,
     };
     if args.face == "default" {
         if args.landmarks.is_some() {
             bail!("--landmarks is for an imported head (--face MESH); the default head knows its own");
         }
         let head = tension::face::generate_head(&tension::face::HeadParams::default(), args.resolution)?;
-        let layout = match &args.layout {
-            Some(l) => MuscleLayout::load(l).with_context(|| format!("muscle layout {}", l.display()))?,
-            None => MuscleLayout::default_layout()?,
-        };
-        let mut face = Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), solver)?;
-        face.set_increments(args.increments.unwrap_or(4));
-        let eyes = head
-            .eyes
-            .iter()
-            .zip(["eye_right", "eye_left"])
-            .map(|(e, n)| (n.to_string(), e.mesh.clone(), e.colors.clone()))
-            .collect();
-        Ok(Head {
-            assets: FaceAssets::from_generated(&head),
-            mesh: head.mesh,
-            face,
-            eyes,
-        })
-    } else {
-        let path = Path::new(&args.face);
-        let imported = tension::face::load_head(path, args.landmarks.as_deref())?;
-        let Some(landmarks) = imported.landmarks else {
-            bail!(
-                "{} has no 68 landmarks: give them with --landmarks FILE (JSON)",
-                path.display()
-            );
-        };
-        let layout = match &args.layout {
-            Some(l) => MuscleLayout::load(l).with_context(|| format!("muscle layout {}", l.display()))?,
-            None => MuscleLayout::default_layout()?,
-        };
-        let mut face = Face::new(
-            RigInput::new(&imported.mesh, &landmarks),
-            &layout,
-            &RigConfig::default(),
-            solver,
+        return Ok(Loaded::Generated(Box::new(head), layout));
+    }
+    let path = Path::new(&args.face);
+    let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+    say(
+        args,
+        format!("loading {} ({:.1} MB)", path.display(), size as f64 / 1e6),
+    );
+    let t = Instant::now();
+    let imported = tension::face::load_head(path, args.landmarks.as_deref())?;
+    let Some(landmarks) = imported.landmarks else {
+        bail!(
+            "{} has no 68 landmarks: give them with --landmarks FILE (JSON)",
+            path.display()
+        );
+    };
+    // Checked here as well as by the rig, so that bad landmarks fail before the GPU is probed.
+    landmarks.check_geometry(&imported.mesh.positions).map_err(|why| {
+        anyhow::anyhow!(
+            "{}: the 68 landmarks do not describe a face: {why}",
+            landmark_source(args)
         )
-        .with_context(|| format!("rigging {}", path.display()))?;
-        face.set_increments(args.increments.unwrap_or(4));
-        Ok(Head {
-            face,
-            assets: FaceAssets::default(),
-            mesh: imported.mesh,
-            eyes: Vec::new(),
-        })
+    })?;
+    say(
+        args,
+        format!(
+            "loaded {} vertices, {} triangles in {:.1} s",
+            imported.mesh.vertex_count(),
+            imported.mesh.triangle_count(),
+            t.elapsed().as_secs_f64()
+        ),
+    );
+    Ok(Loaded::Imported(Box::new((imported.mesh, landmarks)), layout))
+}
+
+/// Where the landmarks came from, for messages.
+fn landmark_source(args: &Args) -> String {
+    match &args.landmarks {
+        Some(l) => l.display().to_string(),
+        None => format!("{} (extras landmarks68)", args.face),
     }
 }
 
-fn bar(len: usize, what: &str, quiet: bool) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let pb = ProgressBar::new(len as u64);
-    pb.set_style(
-        ProgressStyle::with_template("{msg:>10} [{bar:30}] {pos}/{len} {elapsed_precise}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    pb.set_message(what.to_string());
-    pb
+fn rig(args: &Args, loaded: Loaded, backend: tension::core::Backend) -> Result<Head> {
+    let solver = tension::core::SolverConfig {
+        backend,
+        ..Face::default_solver_config()
+    };
+    let t = Instant::now();
+    let head = match loaded {
+        Loaded::Generated(head, layout) => {
+            let mut face = Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), solver)?;
+            face.set_increments(args.increments.unwrap_or(4));
+            let eyes = head
+                .eyes
+                .iter()
+                .zip(["eye_right", "eye_left"])
+                .map(|(e, n)| (n.to_string(), e.mesh.clone(), e.colors.clone()))
+                .collect();
+            Head {
+                assets: FaceAssets::from_generated(&head),
+                mesh: head.mesh,
+                face,
+                eyes,
+            }
+        }
+        Loaded::Imported(imported, layout) => {
+            let (mesh, landmarks) = *imported;
+            say(args, format!("rigging {} vertices", mesh.vertex_count()));
+            let mut face = Face::new(RigInput::new(&mesh, &landmarks), &layout, &RigConfig::default(), solver)
+                .with_context(|| format!("rigging {}", args.face))?;
+            face.set_increments(args.increments.unwrap_or(4));
+            say(args, format!("rigged in {:.1} s", t.elapsed().as_secs_f64()));
+            Head {
+                face,
+                assets: FaceAssets::default(),
+                mesh,
+                eyes: Vec::new(),
+            }
+        }
+    };
+    Ok(head)
 }
 
 fn run(args: &Args) -> Result<()> {
     let started = Instant::now();
-    let (backend, notice) = solver_backend(args.backend)?;
-    if let (Some(n), false) = (notice, args.quiet) {
-        eprintln!("note: {n}");
-    }
     let scale = IntensityScale::default();
     let table = MuscleTable::default();
     let animating = args.aus.is_some() || args.timeline.is_some();
@@ -307,7 +343,43 @@ fn run(args: &Args) -> Result<()> {
             }
         }
     }
-    // Everything that can be wrong with the input is checked before a file is written.
+    if let Some(g) = &args.gltf {
+        let ext = g.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        if !matches!(ext.as_deref(), Some("glb" | "gltf")) {
+            bail!("--gltf {}: the file name must end in .glb or .gltf", g.display());
+        }
+    }
+    // Every output path is checked before any input is read or any work is done.
+    let mut inputs: Vec<(&str, &Path)> = Vec::new();
+    if args.face != "default" {
+        inputs.push(("--face", Path::new(&args.face)));
+    }
+    for (flag, p) in [
+        ("--landmarks", &args.landmarks),
+        ("--layout", &args.layout),
+        ("--timeline", &args.timeline),
+    ] {
+        if let Some(p) = p {
+            inputs.push((flag, p.as_path()));
+        }
+    }
+    let mut outputs = OutputSet::new(&inputs);
+    let out_dir = outputs.dir("--out", &args.out)?;
+    let obj_dir = args.obj_dir.as_ref().map(|d| outputs.dir("--obj-dir", d)).transpose()?;
+    let sheet_target = match (animating, &args.sheet) {
+        (false, sheet) => Some(sheet.clone().unwrap_or_else(|| args.out.join("fig4.png"))),
+        (true, sheet) => sheet.clone(),
+    };
+    let sheet = sheet_target.as_ref().map(|s| outputs.file("--sheet", s)).transpose()?;
+    let muscles_csv = args
+        .muscles_csv
+        .as_ref()
+        .map(|c| outputs.file("--muscles-csv", c))
+        .transpose()?;
+    let gltf_out = args.gltf.as_ref().map(|g| outputs.file("--gltf", g)).transpose()?;
+    outputs.check_contents()?;
+
+    // The animation input, then the head: read and checked before the GPU is probed.
     let plan = match (&args.aus, &args.timeline) {
         (Some(aus), _) => Some(FramePlan::ramp(
             &parse_aus(aus)?,
@@ -317,7 +389,8 @@ fn run(args: &Args) -> Result<()> {
         )),
         (None, Some(path)) => {
             let tl = load_timeline(path, &scale)?;
-            let plan = FramePlan::timeline(&tl, &scale, args.fps, args.frames.map(|f| f as usize));
+            let plan = FramePlan::timeline(&tl, &scale, args.fps, args.frames.map(|f| f as usize))
+                .with_context(|| format!("--timeline {}", path.display()))?;
             if plan.is_empty() {
                 bail!("{}: the timeline has no frames", path.display());
             }
@@ -325,13 +398,13 @@ fn run(args: &Args) -> Result<()> {
         }
         (None, None) => None,
     };
-    if let Some(g) = &args.gltf {
-        let ext = g.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-        if !matches!(ext.as_deref(), Some("glb" | "gltf")) {
-            bail!("--gltf {}: the file name must end in .glb or .gltf", g.display());
-        }
+
+    let loaded = load_inputs(args)?;
+    let (backend, notice) = solver_backend(args.backend)?;
+    if let Some(n) = notice {
+        say(args, format!("note: {n}"));
     }
-    let mut head = load_face(args, backend)?;
+    let mut head = rig(args, loaded, backend)?;
     let config = RenderConfig {
         width: args.size.width,
         height: args.size.height,
@@ -348,48 +421,49 @@ fn run(args: &Args) -> Result<()> {
     // an animation's frames are already small steps (1 increment per frame unless told).
     let neutral = head.face.clone();
     head.face.set_increments(args.increments.unwrap_or(1));
-    if !args.quiet {
-        eprintln!(
+    say(
+        args,
+        format!(
             "head: {} vertices; drawing on {}",
             head.face.vertex_count(),
             renderers[0].renderer().adapter_summary()
-        );
-    }
+        ),
+    );
 
+    outputs.create()?;
     let mut wrote: Vec<String> = Vec::new();
     match &plan {
         None => {
-            let sheet = args.sheet.clone().unwrap_or_else(|| args.out.join("fig4.png"));
+            let sheet = sheet.clone().unwrap_or_else(|| out_dir.join("fig4.png"));
             let pb = bar(fig4::PANELS.len(), "fig. 4", args.quiet);
-            let out = fig4::render_fig4(&neutral, &mut renderers, &args.out, &sheet, Some(&pb))?;
+            let out = fig4::render_fig4(&neutral, &mut renderers, &out_dir, &sheet, Some(&pb))?;
             pb.finish_and_clear();
             for (p, panel) in out.panels.iter().zip(fig4::PANELS.iter()) {
-                wrote.push(format!("{}  ({})", p.display(), fig4::label(panel)));
+                wrote.push(format!("{}  ({})", shown(&outputs, p), fig4::label(panel)));
             }
-            wrote.push(format!("{}  (contact sheet)", out.sheet.display()));
-            wrote.push(format!("{}  (landmark pixels per panel)", out.landmarks.display()));
+            wrote.push(format!("{}  (contact sheet)", shown(&outputs, &out.sheet)));
+            wrote.push(format!(
+                "{}  (landmark pixels per panel)",
+                shown(&outputs, &out.landmarks)
+            ));
         }
         Some(plan) => {
-            for dir in [Some(&args.out), args.obj_dir.as_ref()].into_iter().flatten() {
-                std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-            }
-            let outputs = FrameOutputs {
-                png_dir: Some(args.out.clone()),
-                obj_dir: args.obj_dir.clone(),
-                obj_mesh: args.obj_dir.as_ref().map(|_| head.mesh.clone()),
-                thumbnail_width: args.sheet.as_ref().map(|_| (args.size.width / 2).clamp(64, 256)),
+            let outputs_spec = FrameOutputs {
+                png_dir: Some(out_dir.clone()),
+                obj_dir: obj_dir.clone(),
+                obj_mesh: obj_dir.as_ref().map(|_| head.mesh.clone()),
+                thumbnail_width: sheet.as_ref().map(|_| (args.size.width / 2).clamp(64, 256)),
                 keep_images: false,
             };
             let pb = bar(plan.len(), "frames", args.quiet);
             let (view, style) = (args.view, args.style);
             let face = &mut head.face;
-            let report = export_frames(&mut renderers, &outputs, Some(&pb), |sink| {
+            let report = export_frames(&mut renderers, &outputs_spec, Some(&pb), |sink| {
                 solve_plan(face, plan, &table, view, style, sink)
             })?;
             pb.finish_and_clear();
-            let lm = args.out.join("landmarks2d.json");
             write_atomic(
-                &lm,
+                &out_dir.join("landmarks2d.json"),
                 landmarks_json(args.size.width, args.size.height, view, &report.landmarks_px).as_bytes(),
             )?;
             let t = report.times;
@@ -410,8 +484,11 @@ fn run(args: &Args) -> Result<()> {
             if let Some(dir) = &args.obj_dir {
                 wrote.push(format!("{}/frame_0000.obj ..  ({} OBJs)", dir.display(), report.frames));
             }
-            wrote.push(format!("{}  (68 landmark pixels per frame)", lm.display()));
-            if let Some(sheet) = &args.sheet {
+            wrote.push(format!(
+                "{}  (68 landmark pixels per frame)",
+                args.out.join("landmarks2d.json").display()
+            ));
+            if let (Some(sheet), Some(target)) = (&sheet, &sheet_target) {
                 let cells: Vec<_> = report
                     .thumbnails
                     .iter()
@@ -422,10 +499,10 @@ fn run(args: &Args) -> Result<()> {
                 let w = cells.first().map(|c| c.0.width()).unwrap_or(128);
                 let img = contact_sheet(&cells, SheetLayout::for_count(cells.len(), w));
                 tension::render::save_png_atomic(&img, sheet)
-                    .with_context(|| format!("cannot write {}", sheet.display()))?;
-                wrote.push(format!("{}  (contact sheet)", sheet.display()));
+                    .with_context(|| format!("cannot write {}", target.display()))?;
+                wrote.push(format!("{}  (contact sheet)", target.display()));
             }
-            if let Some(csv) = &args.muscles_csv {
+            if let (Some(csv), Some(target)) = (&muscles_csv, &args.muscles_csv) {
                 let mut text = format!(
                     "frame,time_s,{},{}\n",
                     muscle_status_csv_header(),
@@ -435,12 +512,16 @@ fn run(args: &Args) -> Result<()> {
                     text.push_str(&format!("{i},{},{},{}\n", plan.times[i], m.csv_row(), r.csv_row()));
                 }
                 write_atomic(csv, text.as_bytes())?;
-                wrote.push(format!("{}  (muscle and rigid status per frame)", csv.display()));
+                wrote.push(format!("{}  (muscle and rigid status per frame)", target.display()));
             }
         }
     }
 
-    if let Some(path) = &args.gltf {
+    if let (Some(path), Some(target)) = (&gltf_out, &args.gltf) {
+        say(
+            args,
+            format!("baking {} poses for the glTF's morph targets", bake_pose_count()),
+        );
         let pb = bar(bake_pose_count(), "baking", args.quiet);
         let targets = bake_targets(&neutral, &table, &|| pb.inc(1))?;
         pb.finish_and_clear();
@@ -475,10 +556,10 @@ fn run(args: &Args) -> Result<()> {
             extra_meshes: &extra,
             landmarks68: Some(*neutral.landmarks()),
         };
-        save_gltf(&scene, path).with_context(|| format!("cannot write {}", path.display()))?;
+        save_gltf(&scene, path).with_context(|| format!("cannot write {}", target.display()))?;
         wrote.push(format!(
             "{}  (glTF: {} morph targets{})",
-            path.display(),
+            target.display(),
             morphs.len(),
             if scene.animation.is_some() {
                 ", weights animation"
@@ -488,6 +569,8 @@ fn run(args: &Args) -> Result<()> {
         ));
     }
 
+    // Every output was written: swap the whole set in.
+    outputs.commit()?;
     if !args.quiet {
         println!("wrote:");
         for w in &wrote {
@@ -496,4 +579,11 @@ fn run(args: &Args) -> Result<()> {
         println!("in {:.1} s", started.elapsed().as_secs_f64());
     }
     Ok(())
+}
+
+/// A staged path as the user will find it after the commit, relative where the user gave it so.
+fn shown(outputs: &OutputSet, staged: &Path) -> String {
+    let target = outputs.final_path(staged);
+    let cwd = std::env::current_dir().unwrap_or_default();
+    target.strip_prefix(&cwd).unwrap_or(&target).display().to_string()
 }
