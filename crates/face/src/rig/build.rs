@@ -54,7 +54,7 @@ impl Default for RigConfig {
             tissue_shear: 0.4,
             tissue_normal: 6.0,
             tissue_limit_stretch: 10.0,
-            jaw_tissue_factor: 3.0,
+            jaw_tissue_factor: 6.0,
             force_scale: 8.0,
             head_falloff: 1.75,
             lid_reach_cm: [1.0, 0.6],
@@ -316,13 +316,6 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         }
     }
 
-    // The mouth corners' skin is folded at rest and unfolds as the mouth opens: it takes the soft,
-    // extensible law of the lids.
-    let commissure: Vec<bool> = pos
-        .iter()
-        .map(|p| [48usize, 54, 60, 64].iter().any(|&k| (*p - lm[k]).length() < 0.8 * scale))
-        .collect();
-
     let mut b = NetBuilder::new();
     let skin_law = b.add_law(cfg.skin)?;
     let bend_law = b.add_law(cfg.bending)?;
@@ -357,8 +350,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         if both_fixed(a, c) || pos[a as usize] == pos[c as usize] {
             continue;
         }
-        let soft = |v: u32| lid_area[v as usize] || commissure[v as usize];
-        let law = if soft(a) || soft(c) {
+        let law = if lid_area[a as usize] || lid_area[c as usize] {
             lid_law
         } else {
             skin_law

@@ -126,7 +126,7 @@ fn jaw_weights_with_mouth(
             // Between the corners the lips part along the mouth line, so the jaw's edge is sharp there;
             // beyond the corners the cheek blends over a wider band.
             let beyond = smoothstep(0.8 * half_mouth, 1.4 * half_mouth, p.x.abs());
-            let band = 0.06 * s + (1.8 - 0.06) * s * beyond;
+            let band = 0.06 * s + (0.6 - 0.06) * s * beyond;
             let mut below_mouth = smoothstep(0.0, band, mouth_y - p.y);
             if let Some((up, lo)) = lips {
                 let (du, dl) = (up[i], lo[i]);

@@ -1,0 +1,140 @@
+//! The skin-quality and fidelity measures (DESIGN.md): their definitions on hand-made fields, and
+//! what they say about the rig on the default head and, when `TENSION_FACES_DIR` is set, on the ICT
+//! scan head against its own scan-derived shapes.
+
+use face::fidelity::{
+    Adjacency, Measurer, Region, cosine, displacement, folded_fraction, load_references, norm, roughness,
+};
+use face::rig::{Face, MuscleLayout, RigConfig, RigInput};
+use face::{Mesh, generate_head};
+use facs::AuSet;
+use glam::Vec3;
+
+/// A flat `n x n` grid of unit squares, two triangles each, in the z = 0 plane.
+fn grid(n: usize) -> Mesh {
+    let mut pos = Vec::new();
+    for y in 0..n {
+        for x in 0..n {
+            pos.push(Vec3::new(x as f32, y as f32, 0.0));
+        }
+    }
+    let mut tris = Vec::new();
+    for y in 0..n - 1 {
+        for x in 0..n - 1 {
+            let i = (y * n + x) as u32;
+            let n = n as u32;
+            tris.push([i, i + 1, i + n + 1]);
+            tris.push([i, i + n + 1, i + n]);
+        }
+    }
+    Mesh::new(pos, tris)
+}
+
+#[test]
+fn a_rigid_shift_is_perfectly_smooth_and_a_spike_is_rough() {
+    let m = grid(9);
+    let n = m.positions.len();
+    let adj = Adjacency::new(n, &m.triangles);
+    let region = Region::all(n);
+    let shift = vec![Vec3::new(0.1, 0.2, 0.3); n];
+    assert!(roughness(&shift, &adj, &region) < 1.0e-6, "a uniform displacement has no Laplacian");
+    let mut spike = vec![Vec3::ZERO; n];
+    spike[40] = Vec3::Z;
+    let r = roughness(&spike, &adj, &region);
+    // (L d) is 1 at the spike and -1/deg at each of its neighbours.
+    assert!(r > 1.0 && r < 1.2, "a one-vertex spike: {r}");
+    // A smooth bump is far smoother than the spike.
+    let bump: Vec<Vec3> = m
+        .positions
+        .iter()
+        .map(|p| Vec3::Z * (-((p.x - 4.0).powi(2) + (p.y - 4.0).powi(2)) / 8.0).exp())
+        .collect();
+    assert!(roughness(&bump, &adj, &region) < 0.3 * r);
+}
+
+#[test]
+fn folds_cosine_and_amplitude_follow_their_definitions() {
+    let m = grid(5);
+    let n = m.positions.len();
+    let region = Region::all(n);
+    // Mirroring the sheet through x turns every triangle over.
+    let mirrored: Vec<Vec3> = m.positions.iter().map(|p| Vec3::new(-p.x, p.y, p.z)).collect();
+    assert_eq!(folded_fraction(&m.positions, &mirrored, &m.triangles, &region), 1.0);
+    // Lifting it keeps every normal.
+    let lifted: Vec<Vec3> = m.positions.iter().map(|p| *p + Vec3::Z).collect();
+    assert_eq!(folded_fraction(&m.positions, &lifted, &m.triangles, &region), 0.0);
+    let d = displacement(&m.positions, &lifted);
+    let twice: Vec<Vec3> = d.iter().map(|v| *v * 2.0).collect();
+    assert!((cosine(&d, &twice, &region) - 1.0).abs() < 1.0e-6);
+    assert!((norm(&twice, &region) / norm(&d, &region) - 2.0).abs() < 1.0e-5);
+    let sideways = vec![Vec3::X; n];
+    assert!(cosine(&d, &sideways, &region).abs() < 1.0e-6);
+    // Measures stay inside the region.
+    let half = Region::first(n / 2, n);
+    assert!(norm(&d, &half) < norm(&d, &region));
+}
+
+fn default_measurer() -> Measurer {
+    let head = generate_head(&face::HeadParams::default(), 5000).expect("default head");
+    let layout = MuscleLayout::default_layout().expect("shipped layout");
+    let face = Face::new(
+        RigInput::generated(&head),
+        &layout,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )
+    .expect("rig");
+    Measurer::new(face, Region::all(head.mesh.positions.len()))
+}
+
+#[test]
+fn default_head_keeps_flesh_over_bone_and_closes_the_eyes() {
+    let m = default_measurer();
+    for aus in ["12E", "4E", "6E+12E", "1E+2E+5E+27E", "43E", "45E"] {
+        let set = AuSet::parse(aus).expect("notation");
+        let got = m.measure(&set, None).expect("pose");
+        assert!(got.converged, "{aus}: not converged");
+        assert_eq!(got.quality.under_bone, 0, "{aus}: skin under bone");
+        if aus.starts_with('4') && aus.len() == 3 {
+            // 43E and 45E close both eyes.
+            for g in got.quality.eye_gap_ratio {
+                assert!(g < 0.1, "{aus}: eye gap {g} of neutral");
+            }
+        }
+    }
+}
+
+#[test]
+fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
+    let Some(dir) = std::env::var_os("TENSION_FACES_DIR") else {
+        eprintln!("skipped: TENSION_FACES_DIR is not set (the ICT head lives in the shared faces folder)");
+        return;
+    };
+    let dir = std::path::PathBuf::from(dir).join("ict-facekit");
+    let mesh = face::load_obj(&dir.join("ict_skin_face_headneck.obj")).expect("ICT head");
+    let lm = face::load_landmarks_json(&dir.join("landmarks.json"), mesh.positions.len()).expect("landmarks");
+    let layout = MuscleLayout::default_layout().expect("shipped layout");
+    let face = Face::new(
+        RigInput::new(&mesh, &lm),
+        &layout,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )
+    .expect("rig ICT");
+    let refs = load_references(&dir.join("expressions"), &dir.join("expressions/map.json"), &mesh.positions)
+        .expect("ICT reference shapes");
+    let m = Measurer::new(face, Region::first(9409, mesh.positions.len()));
+    for key in ["12", "20", "27", "45"] {
+        let r = refs.iter().find(|r| r.key == key).expect("reference in map.json");
+        let got = m.measure(&r.aus, Some(&r.displacement)).expect("pose");
+        let (c, a) = (got.cosine.unwrap_or(0.0), got.amplitude.unwrap_or(0.0));
+        assert!(c > 0.6, "AU {key}: cosine to the scan {c}");
+        assert!((0.5..2.0).contains(&a), "AU {key}: amplitude ratio {a}");
+        assert_eq!(got.quality.under_bone, 0, "AU {key}: skin under bone");
+        if key == "45" {
+            for g in got.quality.eye_gap_ratio {
+                assert!(g < 0.1, "45E closes both eyes: gap {g} of neutral");
+            }
+        }
+    }
+}
