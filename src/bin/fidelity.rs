@@ -81,8 +81,13 @@ fn rig(args: &Args) -> Result<(Face, Vec<glam::Vec3>)> {
         let (k, v) = kv
             .split_once('=')
             .ok_or_else(|| anyhow::anyhow!("--set {kv}: expected NAME=VALUE"))?;
-        let v: f32 = v.trim().parse().map_err(|_| anyhow::anyhow!("--set {kv}: `{v}` is not a number"))?;
-        config.set(k.trim(), v).map_err(|e| anyhow::anyhow!("--set {kv}: {e}"))?;
+        let v: f32 = v
+            .trim()
+            .parse()
+            .map_err(|_| anyhow::anyhow!("--set {kv}: `{v}` is not a number"))?;
+        config
+            .set(k.trim(), v)
+            .map_err(|e| anyhow::anyhow!("--set {kv}: {e}"))?;
     }
     let mut face = if args.face == "default" {
         if args.landmarks.is_some() {
@@ -94,7 +99,10 @@ fn rig(args: &Args) -> Result<(Face, Vec<glam::Vec3>)> {
         let path = std::path::Path::new(&args.face);
         let imported = tension::face::load_head(path, args.landmarks.as_deref())?;
         let Some(lm) = imported.landmarks else {
-            bail!("{} has no 68 landmarks: give them with --landmarks FILE", path.display());
+            bail!(
+                "{} has no 68 landmarks: give them with --landmarks FILE",
+                path.display()
+            );
         };
         Face::new(RigInput::new(&imported.mesh, &lm), &layout, &config, solver)
             .with_context(|| format!("rigging {}", path.display()))?
@@ -141,7 +149,10 @@ fn run(args: &Args) -> Result<()> {
     );
     let mut rows: Vec<AuMeasure> = Vec::new();
     for set in &sets {
-        let reference = references.iter().find(|r| &r.aus == set).map(|r| r.displacement.as_slice());
+        let reference = references
+            .iter()
+            .find(|r| &r.aus == set)
+            .map(|r| r.displacement.as_slice());
         let m = measurer.measure(set, reference)?;
         if let Some(dir) = &args.obj_dir {
             let (face, ..) = measurer.pose(set)?;
@@ -166,8 +177,15 @@ fn run(args: &Args) -> Result<()> {
             m.sweeps,
             opt(m.cosine),
             opt(m.amplitude),
-            if m.converged { String::new() } else { "  (not converged)".into() }
-                + &if std::env::var_os("FIDELITY_DEBUG").is_some() { format!("  worst edge {:?} max d {:.2}", q.worst_edge, q.max_displacement_cm) } else { String::new() }
+            if m.converged {
+                String::new()
+            } else {
+                "  (not converged)".into()
+            } + &if std::env::var_os("FIDELITY_DEBUG").is_some() {
+                format!("  worst edge {:?} max d {:.2}", q.worst_edge, q.max_displacement_cm)
+            } else {
+                String::new()
+            }
         );
         rows.push(m);
     }

@@ -68,7 +68,10 @@ fn run(args: &Args) -> Result<()> {
     };
     let head = load_head(&args.face, args.landmarks.as_deref())?;
     let Some(lm) = head.landmarks else {
-        bail!("{} has no 68 landmarks: give them with --landmarks FILE", args.face.display());
+        bail!(
+            "{} has no 68 landmarks: give them with --landmarks FILE",
+            args.face.display()
+        );
     };
     let n = head.mesh.positions.len();
     let region = match args.region {
@@ -97,7 +100,10 @@ fn run(args: &Args) -> Result<()> {
     let report = fidelity::fit_forces(&mut layout, &references, &region, args.rounds as usize, rig, |line| {
         eprintln!("fit: {line}")
     })?;
-    println!("{:<16} {:>10} {:>10} {:>10} {:>10}", "reference", "cos before", "amp before", "cos after", "amp after");
+    println!(
+        "{:<16} {:>10} {:>10} {:>10} {:>10}",
+        "reference", "cos before", "amp before", "cos after", "amp after"
+    );
     for (b, a) in report.before.iter().zip(&report.after) {
         println!("{:<16} {:>10.3} {:>10.3} {:>10.3} {:>10.3}", b.0, b.1, b.2, a.1, a.2);
     }

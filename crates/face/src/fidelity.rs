@@ -172,7 +172,11 @@ pub fn cosine(d: &[Vec3], r: &[Vec3], region: &Region) -> f32 {
             rr += b.length_squared() as f64;
         }
     }
-    if dd <= 0.0 || rr <= 0.0 { 0.0 } else { (dot / (dd.sqrt() * rr.sqrt())) as f32 }
+    if dd <= 0.0 || rr <= 0.0 {
+        0.0
+    } else {
+        (dot / (dd.sqrt() * rr.sqrt())) as f32
+    }
 }
 
 /// Largest strain `l / L0 - 1` of the mesh edges inside the region.
@@ -207,7 +211,8 @@ pub fn worst_edge(rest: &[Vec3], deformed: &[Vec3], adjacency: &Adjacency, regio
 /// The eye gap of the [right, left] eye: mean of the upper lid landmarks (37, 38 / 43, 44) to the
 /// mean of the lower ones (41, 40 / 47, 46), cm.
 pub fn eye_gaps(landmarks: &[Vec3; 68]) -> [f32; 2] {
-    let gap = |o: usize| ((landmarks[37 + o] + landmarks[38 + o]) - (landmarks[40 + o] + landmarks[41 + o])).length() * 0.5;
+    let gap =
+        |o: usize| ((landmarks[37 + o] + landmarks[38 + o]) - (landmarks[40 + o] + landmarks[41 + o])).length() * 0.5;
     [gap(0), gap(6)]
 }
 
@@ -315,7 +320,8 @@ impl Measurer {
             .filter(|&i| {
                 let f = &floors[i];
                 f.anchor != tension_core::NO_FLOOR
-                    && (Vec3::from_slice(&x[i]) - Vec3::from_slice(&x[f.anchor as usize])).dot(Vec3::from_array(f.normal))
+                    && (Vec3::from_slice(&x[i]) - Vec3::from_slice(&x[f.anchor as usize]))
+                        .dot(Vec3::from_array(f.normal))
                         < -1.0e-4
             })
             .count();
@@ -380,8 +386,20 @@ impl Measurer {
 
 /// The AU combinations measured besides every single AU: the Fig. 4 sets and those of issue 9.
 pub const COMBINATIONS: &[&str] = &[
-    "R1E", "R2E", "R6E", "2E+4E", "4E+6E", "6E+12E", "1E+2E+5E+27E", "4E+7E+9E+10E", "12E+25E+26E", "18E+25E",
-    "10E+15E+17E", "28E", "33E", "34E",
+    "R1E",
+    "R2E",
+    "R6E",
+    "2E+4E",
+    "4E+6E",
+    "6E+12E",
+    "1E+2E+5E+27E",
+    "4E+7E+9E+10E",
+    "12E+25E+26E",
+    "18E+25E",
+    "10E+15E+17E",
+    "28E",
+    "33E",
+    "34E",
 ];
 
 /// Every AU of the catalogue this face's tables move (a muscle or a rigid channel), each at E.
@@ -516,7 +534,9 @@ pub fn load_references(
                 .as_str()
                 .ok_or_else(|| bad(format!("aus.{key}: shape names must be strings")))?;
             if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
-                return Err(bad(format!("aus.{key}: \"{name}\" is not a file name in the shapes folder")));
+                return Err(bad(format!(
+                    "aus.{key}: \"{name}\" is not a file name in the shapes folder"
+                )));
             }
             if !cache.contains_key(name) {
                 let mesh = crate::load_obj(&dir.join(format!("{name}.obj"))).map_err(|e| ReferenceError::Shape {
@@ -560,7 +580,9 @@ pub fn load_arkit_references(dir: &std::path::Path, neutral: &[Vec3]) -> Result<
         if path.extension().and_then(|e| e.to_str()) != Some("obj") {
             continue;
         }
-        let Some(stem) = path.file_stem().and_then(|s| s.to_str()) else { continue };
+        let Some(stem) = path.file_stem().and_then(|s| s.to_str()) else {
+            continue;
+        };
         if let Ok(shape) = stem.parse::<facs::Blendshape>() {
             names.push((stem.to_string(), shape));
         }
@@ -569,7 +591,9 @@ pub fn load_arkit_references(dir: &std::path::Path, neutral: &[Vec3]) -> Result<
     let mut out = Vec::new();
     for (name, shape) in names {
         let intensities = facs::aus_from_blendshapes([(shape, 1.0)]);
-        let Ok(aus) = intensities.to_au_set(&facs::IntensityScale::default()) else { continue };
+        let Ok(aus) = intensities.to_au_set(&facs::IntensityScale::default()) else {
+            continue;
+        };
         if aus.is_empty() {
             continue;
         }
@@ -672,7 +696,10 @@ pub fn fit_forces(
         }
         rows = measure(rig(layout)?)?;
         let (c, a) = FitReport::means(&rows);
-        progress(&format!("round {}: mean cosine {c:.3}, mean amplitude {a:.3}", round + 1));
+        progress(&format!(
+            "round {}: mean cosine {c:.3}, mean amplitude {a:.3}",
+            round + 1
+        ));
     }
     Ok(FitReport {
         before,

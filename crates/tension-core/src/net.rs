@@ -324,13 +324,16 @@ impl NetBuilder {
             }
         }
         for (f, fiber) in muscle.fibers.iter().enumerate() {
-            let laws = head_laws.get(f).filter(|l| l.len() == fiber.heads.len()).ok_or_else(|| {
-                bad(format!(
-                    "fiber {f}: {} heads but {} head laws",
-                    fiber.heads.len(),
-                    head_laws.get(f).map_or(0, Vec::len)
-                ))
-            })?;
+            let laws = head_laws
+                .get(f)
+                .filter(|l| l.len() == fiber.heads.len())
+                .ok_or_else(|| {
+                    bad(format!(
+                        "fiber {f}: {} heads but {} head laws",
+                        fiber.heads.len(),
+                        head_laws.get(f).map_or(0, Vec::len)
+                    ))
+                })?;
             for (&h, &law) in fiber.heads.iter().zip(laws) {
                 self.add_arc(fiber.muscle_point, h, law)?;
             }

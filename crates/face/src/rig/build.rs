@@ -253,7 +253,9 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             .flat_map(|e| e.upper.iter().chain(&e.lower))
             .find(|&&v| v as usize >= n)
     {
-        return Err(RigError::Hint(format!("lid margin vertex {v} is out of range (the mesh has {n} vertices)")));
+        return Err(RigError::Hint(format!(
+            "lid margin vertex {v} is out of range (the mesh has {n} vertices)"
+        )));
     }
     let eye_centres = input.eye_centres.unwrap_or_else(|| estimate::estimate_eye_centres(&lm));
     let margins = lid_margins(pos, &lids, &eye_centres);
@@ -372,7 +374,14 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
 
     // What each skin point's tissue holds on to: the skull, the jaw, a lid margin, blended by weight,
     // so the skin over the jaw's edge and around the eyes follows its bone smoothly instead of tearing.
-    let lid_weights = lid_attachment(pos, &ring, &margins, &lid_area, &kinematic, cfg.lid_reach_cm.map(|r| r * scale));
+    let lid_weights = lid_attachment(
+        pos,
+        &ring,
+        &margins,
+        &lid_area,
+        &kinematic,
+        cfg.lid_reach_cm.map(|r| r * scale),
+    );
     let mut attach: Vec<Vec<(usize, f32, u32)>> = vec![Vec::new(); n];
     let mut body_points: Vec<Vec<u32>> = vec![Vec::new(); FIRST_MARGIN + margins.len()];
     for i in 0..n {
@@ -442,12 +451,9 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             b.set_floor(i as u32, point, nrm_i)?;
         }
     }
-    add_binned_arcs(
-        &mut b,
-        &tissue_arcs,
-        TISSUE_BINS,
-        |k| SpringLaw::new(k, cfg.tissue_limit_stretch, 0.5),
-    )?;
+    add_binned_arcs(&mut b, &tissue_arcs, TISSUE_BINS, |k| {
+        SpringLaw::new(k, cfg.tissue_limit_stretch, 0.5)
+    })?;
 
     // The jaw: bone points of vertices that follow it.
     let mut jaw_points = std::mem::take(&mut body_points[JAW]);
@@ -476,7 +482,8 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
                 ring: &ring,
                 bone_start,
             };
-            let (fibers, head_k) = build_entry(&mut b, entry, mirror, &lm, layout_scale, &surface, cfg, &mut jaw_points)?;
+            let (fibers, head_k) =
+                build_entry(&mut b, entry, mirror, &lm, layout_scale, &surface, cfg, &mut jaw_points)?;
             let kind = match entry.kind {
                 LayoutKind::Linear => MuscleKind::Linear,
                 LayoutKind::Sphincter => MuscleKind::Sphincter {
@@ -504,7 +511,9 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     }
     // Head arcs share a few laws, log-spaced over the stiffnesses the insertions ask for.
     let all_k: Vec<f32> = groups.values().flat_map(|g| g.3.iter().flatten().copied()).collect();
-    let head_bins = LawBins::new(&mut b, &all_k, HEAD_BINS, |k| SpringLaw::new(k, cfg.muscle_head.limit_stretch, cfg.muscle_head.compression))?;
+    let head_bins = LawBins::new(&mut b, &all_k, HEAD_BINS, |k| {
+        SpringLaw::new(k, cfg.muscle_head.limit_stretch, cfg.muscle_head.compression)
+    })?;
     let mut muscles = BTreeMap::new();
     for ((m, side), (kind, fibers, total, head_k)) in groups {
         let count = fibers.len().max(1) as f32;
@@ -624,7 +633,10 @@ impl Surface<'_> {
         let u = surface_vertex(self.pos, self.nrm, self.eligible, p)? as usize;
         let bone = self.pos[u] - self.nrm[u] * self.depth[u];
         let above = (p - bone).dot(self.nrm[u]);
-        Some((if above > 0.0 { p - self.nrm[u] * above } else { p }, self.jaw_w[u] > 0.5))
+        Some((
+            if above > 0.0 { p - self.nrm[u] * above } else { p },
+            self.jaw_w[u] > 0.5,
+        ))
     }
 }
 
@@ -745,7 +757,9 @@ fn smooth_normals(pos: &[Vec3], nrm: &[Vec3], r: f32) -> Vec<Vec3> {
             for dx in -1..=1 {
                 for dy in -1..=1 {
                     for dz in -1..=1 {
-                        let Some(ids) = grid.get(&(c + glam::IVec3::new(dx, dy, dz))) else { continue };
+                        let Some(ids) = grid.get(&(c + glam::IVec3::new(dx, dy, dz))) else {
+                            continue;
+                        };
                         for &j in ids {
                             let d2 = (pos[j as usize] - *p).length_squared();
                             if d2 < r2 {
@@ -757,7 +771,11 @@ fn smooth_normals(pos: &[Vec3], nrm: &[Vec3], r: f32) -> Vec<Vec3> {
                     }
                 }
             }
-            if sum.length() > 0.3 * total { sum.normalize() } else { nrm[i] }
+            if sum.length() > 0.3 * total {
+                sum.normalize()
+            } else {
+                nrm[i]
+            }
         })
         .collect()
 }
@@ -775,7 +793,6 @@ const ATTACH_MIN: f32 = 0.02;
 /// bending and lid laws and the null law they stay within the 16 laws the fast sweep keeps in registers.
 const TISSUE_BINS: usize = 8;
 const HEAD_BINS: usize = 4;
-
 
 /// A margin vertex before its body exists.
 struct MarginVertex {
@@ -810,7 +827,13 @@ fn lid_margins(pos: &[Vec3], lids: &Option<[crate::EyeLids; 2]>, centres: &[Vec3
             }
             Some(last)
         };
-        let inner = |v: &Vec<u32>| if v.len() > 2 { v[1..v.len() - 1].to_vec() } else { Vec::new() };
+        let inner = |v: &Vec<u32>| {
+            if v.len() > 2 {
+                v[1..v.len() - 1].to_vec()
+            } else {
+                Vec::new()
+            }
+        };
         let mut eye_out = Vec::new();
         for (lower, margin, other) in [(false, &eye.upper, &eye.lower), (true, &eye.lower, &eye.upper)] {
             for v in inner(margin) {

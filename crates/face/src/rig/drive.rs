@@ -201,7 +201,10 @@ impl Face {
             // Raising lifts the upper margin, tightening lifts the lower one (and the upper a little),
             // the orbital part raises the cheek under the lower lid: distances mid-lid, as fractions of
             // each margin's closing travel. At 1 both margins meet; neither goes past.
-            let raise = frac(m.get(Muscle::LevatorPalpebraeSuperioris, side) * self.map.lid_raise_cm, up_cm);
+            let raise = frac(
+                m.get(Muscle::LevatorPalpebraeSuperioris, side) * self.map.lid_raise_cm,
+                up_cm,
+            );
             let tighten = m.get(Muscle::OrbicularisOculiPalpebral, side) * self.map.lid_tighten_cm;
             let cheek = m.get(Muscle::OrbicularisOculiOrbital, side) * 0.6 * self.map.lid_tighten_cm;
             let upper = (close - raise + frac(0.3 * tighten, up_cm)).min(1.0);
