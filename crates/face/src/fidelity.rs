@@ -216,12 +216,15 @@ pub fn eye_gaps(landmarks: &[Vec3; 68]) -> [f32; 2] {
     [gap(0), gap(6)]
 }
 
+/// Skin that moves less than this (cm) is taken as still: its roughness is reported as 0.
+pub const STILL_CM: f32 = 1.0e-3;
+
 /// The quality of one posed state against the rest state.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct SkinQuality {
     /// Share of folded triangles, percent.
     pub folded_pct: f32,
-    /// Roughness `|L d| / |d|`.
+    /// Roughness `|L d| / |d|` (0 where no skin moves more than [`STILL_CM`]).
     pub roughness: f32,
     /// Largest mesh-edge strain, `l / L0 - 1`.
     pub max_edge_strain: f32,
@@ -326,21 +329,27 @@ impl Measurer {
             })
             .count();
         let worst = worst_edge(&self.rest, &skin, &self.adjacency, &self.region);
+        let max_displacement_cm = d
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| self.region.contains(*i))
+            .map(|(_, v)| v.length())
+            .fold(0.0, f32::max);
         let gaps0 = eye_gaps(&self.rest_landmarks);
         let gaps = eye_gaps(&face.landmark_positions());
         SkinQuality {
             folded_pct: 100.0 * folded_fraction(&self.rest, &skin, tris, &self.region),
-            roughness: roughness(&d, &self.adjacency, &self.region),
+            // Below a micrometre scale the displacement is the solver's tolerance, not a shape.
+            roughness: if max_displacement_cm < STILL_CM {
+                0.0
+            } else {
+                roughness(&d, &self.adjacency, &self.region)
+            },
             max_edge_strain: worst.0,
             worst_edge: worst.1,
             arcs_past_limit: past,
             under_bone: under,
-            max_displacement_cm: d
-                .iter()
-                .enumerate()
-                .filter(|(i, _)| self.region.contains(*i))
-                .map(|(_, v)| v.length())
-                .fold(0.0, f32::max),
+            max_displacement_cm,
             eye_gap_ratio: [0, 1].map(|e| if gaps0[e] > 0.0 { gaps[e] / gaps0[e] } else { 1.0 }),
         }
     }
