@@ -309,7 +309,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         }
         let sources: Vec<(u32, usize)> = margins.iter().enumerate().map(|(k, m)| (m.vertex, k)).collect();
         let inside: Vec<bool> = (0..n).map(|i| flooded[i] || kinematic[i]).collect();
-        let (dist, from) = geodesic(pos, &adj, &sources, f32::INFINITY, &inside);
+        let (dist, from) = estimate::geodesic(pos, &adj, &sources, f32::INFINITY, &inside);
         for i in 0..n {
             if flooded[i] && dist[i].is_finite() {
                 kinematic[i] = true;
@@ -669,7 +669,7 @@ fn build_entry(
         let mut heads = Vec::new();
         let mut ks = Vec::new();
         // Heads spread along the skin (not across the mouth or an eye to the other lip).
-        let (dist, _) = geodesic(pos, surf.ring, &[(v as u32, 0)], reach, surf.eligible);
+        let (dist, _) = estimate::geodesic(pos, surf.ring, &[(v as u32, 0)], reach, surf.eligible);
         for (i, &d) in dist.iter().enumerate() {
             if !surf.eligible[i] || d >= reach || nrm[i].dot(nrm[v]) < 0.3 {
                 continue;
@@ -899,7 +899,7 @@ fn lid_attachment(
             .filter(|(_, m)| m.lower == lower)
             .map(|(i, m)| (m.vertex, FIRST_MARGIN + i))
             .collect();
-        let (dist, from) = geodesic(pos, ring, &sources, reach[k], lid_area);
+        let (dist, from) = estimate::geodesic(pos, ring, &sources, reach[k], lid_area);
         for i in 0..pos.len() {
             if kinematic[i] || !lid_area[i] || !dist[i].is_finite() {
                 continue;
@@ -918,44 +918,6 @@ fn lid_attachment(
 fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)
-}
-
-/// Distance along the skin's edges from the nearest of `sources` (vertex, tag), and that source's
-/// tag, up to `limit` (infinite beyond), walking only through vertices where `inside` holds.
-fn geodesic(
-    pos: &[Vec3],
-    ring: &[Vec<u32>],
-    sources: &[(u32, usize)],
-    limit: f32,
-    inside: &[bool],
-) -> (Vec<f32>, Vec<usize>) {
-    use std::cmp::Reverse;
-    use std::collections::BinaryHeap;
-    let mut dist = vec![f32::INFINITY; pos.len()];
-    let mut from = vec![0usize; pos.len()];
-    let mut heap = BinaryHeap::new();
-    for &(s, tag) in sources {
-        if (s as usize) < pos.len() {
-            dist[s as usize] = 0.0;
-            from[s as usize] = tag;
-            heap.push(Reverse((0u32, s)));
-        }
-    }
-    while let Some(Reverse((dk, v))) = heap.pop() {
-        let d = f32::from_bits(dk);
-        if d > dist[v as usize] {
-            continue;
-        }
-        for &w in &ring[v as usize] {
-            let nd = d + (pos[v as usize] - pos[w as usize]).length();
-            if nd < dist[w as usize] && nd <= limit && inside[w as usize] {
-                dist[w as usize] = nd;
-                from[w as usize] = from[v as usize];
-                heap.push(Reverse((nd.to_bits(), w)));
-            }
-        }
-    }
-    (dist, from)
 }
 
 /// A family of laws over log-spaced stiffness bins: arcs that ask for stiffness `k` get the bin's law.

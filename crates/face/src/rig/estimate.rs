@@ -202,33 +202,50 @@ fn mouth_distances(mesh: &Mesh, lm: &[Vec3; 68]) -> Option<(Vec<f32>, Vec<f32>)>
         }
     }
     let limit = 3.0 * s;
-    Some((distances(pos, &adj, &upper, limit), distances(pos, &adj, &lower, limit)))
+    let all = vec![true; pos.len()];
+    let tagged = |v: &[u32]| v.iter().map(|&i| (i, 0)).collect::<Vec<_>>();
+    Some((
+        geodesic(pos, &adj, &tagged(&upper), limit, &all).0,
+        geodesic(pos, &adj, &tagged(&lower), limit, &all).0,
+    ))
 }
 
-/// Multi-source distance along edges up to `limit`.
-fn distances(pos: &[Vec3], adj: &[Vec<u32>], sources: &[u32], limit: f32) -> Vec<f32> {
+/// Distance along the skin's edges from the nearest of `sources` (vertex, tag), and that source's
+/// tag, up to `limit` (infinite beyond), walking only through vertices where `inside` holds.
+pub(crate) fn geodesic(
+    pos: &[Vec3],
+    ring: &[Vec<u32>],
+    sources: &[(u32, usize)],
+    limit: f32,
+    inside: &[bool],
+) -> (Vec<f32>, Vec<usize>) {
     use std::cmp::Reverse;
     use std::collections::BinaryHeap;
     let mut dist = vec![f32::INFINITY; pos.len()];
+    let mut from = vec![0usize; pos.len()];
     let mut heap = BinaryHeap::new();
-    for &s in sources {
-        dist[s as usize] = 0.0;
-        heap.push(Reverse((0u32, s)));
+    for &(s, tag) in sources {
+        if (s as usize) < pos.len() {
+            dist[s as usize] = 0.0;
+            from[s as usize] = tag;
+            heap.push(Reverse((0u32, s)));
+        }
     }
     while let Some(Reverse((dk, v))) = heap.pop() {
         let d = f32::from_bits(dk);
         if d > dist[v as usize] {
             continue;
         }
-        for &w in &adj[v as usize] {
+        for &w in &ring[v as usize] {
             let nd = d + (pos[v as usize] - pos[w as usize]).length();
-            if nd < dist[w as usize] && nd <= limit {
+            if nd < dist[w as usize] && nd <= limit && inside[w as usize] {
                 dist[w as usize] = nd;
+                from[w as usize] = from[v as usize];
                 heap.push(Reverse((nd.to_bits(), w)));
             }
         }
     }
-    dist
+    (dist, from)
 }
 
 /// The jaw hinge after anatomy.md section 4: at L0/L16 height, 1 cm behind and 1.75 cm medial of them.
