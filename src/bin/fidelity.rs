@@ -199,7 +199,7 @@ fn run(args: &Args) -> Result<()> {
             mean(&|m| m.amplitude.unwrap_or(0.0))
         );
     }
-    let worst = |f: &dyn Fn(&AuMeasure) -> f32| rows.iter().map(|m| f(m)).fold(0.0f32, f32::max);
+    let worst = |f: &dyn Fn(&AuMeasure) -> f32| rows.iter().map(f).fold(0.0f32, f32::max);
     println!(
         "worst: folded {:.3} %, roughness {:.3}, edge strain {:.3}; slowest solve {:.1} ms",
         worst(&|m| m.quality.folded_pct),
