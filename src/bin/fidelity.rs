@@ -64,7 +64,7 @@ fn main() -> ExitCode {
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("fidelity: error: {e:#}");
+            eprintln!("fidelity: error: {}", tension::error::one_line(e.as_ref()));
             ExitCode::FAILURE
         }
     }

@@ -55,7 +55,7 @@ fn main() -> ExitCode {
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("fit: error: {e:#}");
+            eprintln!("fit: error: {}", tension::error::one_line(e.as_ref()));
             ExitCode::FAILURE
         }
     }
