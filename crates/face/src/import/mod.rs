@@ -39,20 +39,14 @@ pub mod limits {
 /// files over `max_bytes`. Reads at most `max_bytes + 1` bytes, so a file that grows while it
 /// is read is refused too.
 pub fn read_regular_file(path: &Path, max_bytes: u64) -> Result<Vec<u8>, ImportError> {
+    let meta = regular_file(path)?;
+    if meta.len() > max_bytes {
+        return Err(too_large_file(path, meta.len(), max_bytes));
+    }
     let io = |source| ImportError::Io {
         path: path.to_path_buf(),
         source,
     };
-    let meta = std::fs::metadata(path).map_err(io)?;
-    if !meta.is_file() {
-        return Err(ImportError::NotReadable {
-            path: path.to_path_buf(),
-            why: "not a regular file (a folder, device or pipe is never read)".into(),
-        });
-    }
-    if meta.len() > max_bytes {
-        return Err(too_large_file(path, meta.len(), max_bytes));
-    }
     let file = std::fs::File::open(path).map_err(io)?;
     let mut bytes = Vec::with_capacity(meta.len() as usize);
     file.take(max_bytes + 1).read_to_end(&mut bytes).map_err(io)?;
@@ -60,6 +54,21 @@ pub fn read_regular_file(path: &Path, max_bytes: u64) -> Result<Vec<u8>, ImportE
         return Err(too_large_file(path, bytes.len() as u64, max_bytes));
     }
     Ok(bytes)
+}
+
+/// The metadata of `path` if it is a regular file; a folder, device or pipe is refused.
+pub(crate) fn regular_file(path: &Path) -> Result<std::fs::Metadata, ImportError> {
+    let meta = std::fs::metadata(path).map_err(|source| ImportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    if !meta.is_file() {
+        return Err(ImportError::NotReadable {
+            path: path.to_path_buf(),
+            why: "not a regular file (a folder, device or pipe is never read)".into(),
+        });
+    }
+    Ok(meta)
 }
 
 fn too_large_file(path: &Path, bytes: u64, max_bytes: u64) -> ImportError {

@@ -15,17 +15,7 @@ use crate::mesh::{Mesh, compute_normals};
 /// Only a regular file of at most [`limits::MAX_MESH_FILE_BYTES`] is read (never a device or
 /// pipe); it is streamed, not read whole.
 pub fn load_obj(path: &Path) -> Result<Mesh, ImportError> {
-    let io = |source| ImportError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let meta = std::fs::metadata(path).map_err(io)?;
-    if !meta.is_file() {
-        return Err(ImportError::NotReadable {
-            path: path.to_path_buf(),
-            why: "not a regular file (a folder, device or pipe is never read)".into(),
-        });
-    }
+    let meta = crate::import::regular_file(path)?;
     if meta.len() > limits::MAX_MESH_FILE_BYTES {
         return Err(ImportError::TooLarge {
             path: path.to_path_buf(),
@@ -34,7 +24,10 @@ pub fn load_obj(path: &Path) -> Result<Mesh, ImportError> {
             limit: format!("{} bytes", limits::MAX_MESH_FILE_BYTES),
         });
     }
-    let file = std::fs::File::open(path).map_err(io)?;
+    let file = std::fs::File::open(path).map_err(|source| ImportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     parse_obj(std::io::BufReader::new(file.take(limits::MAX_MESH_FILE_BYTES)), path)
 }
 
