@@ -42,6 +42,17 @@ pub struct RigConfig {
     /// Reach of the lid skin that follows the upper / lower lid margin, cm at the reference scale:
     /// the weight falls from 1 at the margin to 0 at this distance along the skin.
     pub lid_reach_cm: [f32; 2],
+    /// Limit stretch of the skin at the mouth corners: the commissure's folded mucosa and vermilion
+    /// unfold when the lips part (ICT-FaceKit's scan jawOpen stretches the skin within 0.6 cm of a
+    /// corner 2.2x on average), so its arcs harden much later than the rest of the skin; at small
+    /// strains they are ordinary skin.
+    pub commissure_limit_stretch: f32,
+    /// Reach of the commissure around the segment from the outer (L48/L54) to the inner (L60/L64)
+    /// mouth corner, cm at the reference scale.
+    pub commissure_reach_cm: f32,
+    /// The share of its depth that the tissue under the skin keeps however hard it is squeezed: the
+    /// floor a skin point cannot pass lies this far above the bone.
+    pub tissue_min_thickness: f32,
 }
 
 impl Default for RigConfig {
@@ -58,6 +69,9 @@ impl Default for RigConfig {
             force_scale: 8.0,
             head_falloff: 1.75,
             lid_reach_cm: [1.0, 0.6],
+            commissure_limit_stretch: 4.0,
+            commissure_reach_cm: 0.6,
+            tissue_min_thickness: 0.6,
         }
     }
 }
@@ -78,6 +92,9 @@ impl RigConfig {
         "head_falloff",
         "lid_reach_upper",
         "lid_reach_lower",
+        "commissure_limit",
+        "commissure_reach",
+        "tissue_min_thickness",
     ];
 
     /// Sets one scalar parameter by name (see [`RigConfig::PARAMETERS`]); the value must be finite
@@ -100,8 +117,14 @@ impl RigConfig {
             "head_falloff" if value >= 1.0 => self.head_falloff = value,
             "lid_reach_upper" => self.lid_reach_cm[0] = value,
             "lid_reach_lower" => self.lid_reach_cm[1] = value,
-            "skin_limit" | "head_falloff" => return Err(format!("{name} must be greater than 1, got {value}")),
+            "commissure_limit" if value > 1.0 => self.commissure_limit_stretch = value,
+            "commissure_reach" => self.commissure_reach_cm = value,
+            "tissue_min_thickness" if value < 1.0 => self.tissue_min_thickness = value,
+            "skin_limit" | "head_falloff" | "commissure_limit" => {
+                return Err(format!("{name} must be greater than 1, got {value}"));
+            }
             "skin_compression" => return Err(format!("{name} must be at most 1, got {value}")),
+            "tissue_min_thickness" => return Err(format!("{name} must be less than 1, got {value}")),
             _ => {
                 return Err(format!(
                     "unknown rig parameter `{name}` (one of {})",
@@ -322,6 +345,24 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     let skin_law = b.add_law(cfg.skin)?;
     let bend_law = b.add_law(cfg.bending)?;
     let lid_law = b.add_law(cfg.lid_skin)?;
+    let corner_law = b.add_law(SpringLaw {
+        limit_stretch: cfg.commissure_limit_stretch,
+        ..cfg.skin
+    })?;
+    let corner_bend_law = b.add_law(SpringLaw {
+        limit_stretch: cfg.commissure_limit_stretch,
+        ..cfg.bending
+    })?;
+    // The mouth corners: skin within reach of the segment from the outer to the inner corner.
+    let corner_reach = cfg.commissure_reach_cm * scale;
+    let commissure: Vec<bool> = pos
+        .iter()
+        .map(|p| {
+            [(48, 60), (54, 64)]
+                .iter()
+                .any(|&(outer, inner)| distance_to_segment(*p, lm[outer], lm[inner]) < corner_reach)
+        })
+        .collect();
     // Vertex areas (a third of each triangle), the measure every per-area stiffness is taken over.
     let mut area = vec![0.0f32; n];
     for t in &mesh.triangles {
@@ -352,8 +393,11 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         if both_fixed(a, c) || pos[a as usize] == pos[c as usize] {
             continue;
         }
+        let corner = commissure[a as usize] && commissure[c as usize];
         let law = if lid_area[a as usize] || lid_area[c as usize] {
             lid_law
+        } else if corner {
+            corner_law
         } else {
             skin_law
         };
@@ -363,7 +407,8 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             && !both_fixed(o1, o2)
             && pos[o1 as usize] != pos[o2 as usize]
         {
-            b.add_arc(o1, o2, bend_law)?;
+            let corner = corner || (commissure[o1 as usize] && commissure[o2 as usize]);
+            b.add_arc(o1, o2, if corner { corner_bend_law } else { bend_law })?;
         }
     }
     let mut ring: Vec<Vec<u32>> = vec![Vec::new(); n];
@@ -413,13 +458,20 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     // Tissue arcs: straight down to the bone under the point, and slanted to its neighbours' bone
     // points of the same body. Their stiffnesses are solved so that the point resists sliding with
     // `tissue_shear A / d` and sinking with `tissue_normal A / d`, whatever its edge lengths.
+    //
+    // The slanted arcs reach the bone points of skin about one tissue depth away, in six directions
+    // round the normal, so they stand at about 45 degrees: a point sliding over its bone stretches
+    // some of them in proportion to the slide. (Arcs to the nearest neighbours' bone points stand
+    // almost upright where the mesh is fine; skin can then swing about its bone point, as on a
+    // pendulum, at no cost.)
+    let shear_partners = shear_partners(pos, &nrm, &depth, &ring);
     let mut tissue_arcs: Vec<(u32, u32, f32)> = Vec::new();
     for i in 0..n {
         let nrm_i = nrm[i];
         let kt = cfg.tissue_shear * area[i] / depth[i];
         let kn = cfg.tissue_normal * area[i] / depth[i];
         for &(slot, w, point) in &attach[i] {
-            let slanted: Vec<u32> = ring[i]
+            let slanted: Vec<u32> = shear_partners[i]
                 .iter()
                 .filter_map(|&j| attach[j as usize].iter().find(|a| a.0 == slot).map(|a| a.2))
                 .filter(|&q| (b.position(q).unwrap_or(pos[i]) - pos[i]).length() > 0.0)
@@ -444,11 +496,21 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         // blends between bodies (the jaw's edge, the lids over the eyeball) no single plane is under
         // it, and in a crease or a rolled lip the surface faces away from its bone: no floor there,
         // the skin around carries it.
-        if let Some(&(_, w, point)) = attach[i].first()
+        // The floor lies above the bone by the thickness the tissue keeps when it is squeezed: soft
+        // tissue is nearly incompressible, so skin pushed or swung towards its bone (a tissue arc
+        // turning about its bone point keeps its length) meets the tissue's own bulk first.
+        if let Some(&(slot, w, _)) = attach[i].first()
             && w >= FLOOR_MIN_WEIGHT
             && !faces_in[i]
         {
-            b.set_floor(i as u32, point, nrm_i)?;
+            let floor = b.add_point(
+                pos[i] - nrm_i * depth[i] * (1.0 - cfg.tissue_min_thickness),
+                PointKind::Bone,
+            )?;
+            if slot != SKULL {
+                body_points[slot].push(floor);
+            }
+            b.set_floor(i as u32, floor, nrm_i)?;
         }
     }
     add_binned_arcs(&mut b, &tissue_arcs, TISSUE_BINS, |k| {
@@ -612,6 +674,64 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             lid_tighten_cm: layout.lids.tighten_cm * layout_scale,
         },
     ))
+}
+
+/// For each vertex, up to six vertices about one tissue depth away along the mesh (between 0.6 and
+/// 1.6 depths in space), one per 60-degree sector round its normal, each the nearest to one depth in
+/// its sector; the 1-ring where the mesh is coarser than the tissue is deep.
+fn shear_partners(pos: &[Vec3], nrm: &[Vec3], depth: &[f32], ring: &[Vec<u32>]) -> Vec<Vec<u32>> {
+    let n = pos.len();
+    let mut seen = vec![u32::MAX; n];
+    (0..n)
+        .map(|i| {
+            let (p, d) = (pos[i], depth[i]);
+            let nn = nrm[i];
+            let t1 = nn.any_orthonormal_vector();
+            let t2 = nn.cross(t1);
+            let mut best: [Option<(f32, u32)>; 6] = [None; 6];
+            let mut frontier = vec![i as u32];
+            seen[i] = i as u32;
+            while !frontier.is_empty() {
+                let mut next = Vec::new();
+                for &v in &frontier {
+                    for &w in &ring[v as usize] {
+                        if seen[w as usize] == i as u32 {
+                            continue;
+                        }
+                        seen[w as usize] = i as u32;
+                        let off = pos[w as usize] - p;
+                        let r = off.length();
+                        if r > 1.6 * d {
+                            continue;
+                        }
+                        next.push(w);
+                        if r >= 0.6 * d {
+                            let a = off.dot(t2).atan2(off.dot(t1));
+                            let sector = (((a + std::f32::consts::PI) / (std::f32::consts::PI / 3.0)) as usize).min(5);
+                            let score = (r - d).abs();
+                            if best[sector].is_none_or(|b| score < b.0) {
+                                best[sector] = Some((score, w));
+                            }
+                        }
+                    }
+                }
+                frontier = next;
+            }
+            let chosen: Vec<u32> = best.iter().flatten().map(|b| b.1).collect();
+            if chosen.len() >= 3 { chosen } else { ring[i].clone() }
+        })
+        .collect()
+}
+
+/// Distance from `p` to the segment from `a` to `b`.
+fn distance_to_segment(p: Vec3, a: Vec3, b: Vec3) -> f32 {
+    let ab = b - a;
+    let t = if ab.length_squared() > 0.0 {
+        ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + ab * t)).length()
 }
 
 /// The skin surface a muscle is placed on.

@@ -138,10 +138,24 @@ fn jaw_weights_with_mouth(
                     below_mouth = near * smoothstep(0.3, 0.7, t) + (1.0 - near) * below_mouth;
                 }
             }
-            // The jaw line itself is on the mandible's border; the skin under it falls off into the neck.
-            let above_jawline = smoothstep(-1.5 * s, -0.2 * s, p.y - jaw_line_y(lm, p.x));
+            // The jaw line itself is on the mandible's border; the skin under it is bound to the
+            // mandible less and less into the neck (the platysma and the submental fat stretch).
+            let under_jawline = (jaw_line_y(lm, p.x) - 0.2 * s - p.y).max(0.0) / (NECK_FALLOFF_CM * s);
+            let neck = 1.0 / (1.0 + under_jawline * under_jawline);
+            // Beside the mouth the skin lies over the masseter and the buccal fat, which hang between
+            // the mandible and the cheekbone: the farther out towards the ear, the less of its tissue
+            // the mandible carries.
+            let out = (p.x.abs() - 0.7 * half_mouth).max(0.0) / (1.1 * half_mouth);
+            let lateral = 1.0 / (1.0 + out * out);
             let in_front = smoothstep(front_z - 0.5 * s, front_z + 1.0 * s, p.z);
-            below_mouth * above_jawline * in_front
+            let jaw = below_mouth * neck * lateral;
+            // Above the mouth line, beside the lips, the cheek hangs on the masseter and the buccinator,
+            // which the mandible pulls down as it opens: a part of its tissue goes with the jaw, less
+            // and less towards the cheekbone. The upper lip between the corners stays on the maxilla.
+            let above = (p.y - mouth_y).max(0.0) / (CHEEK_FALLOFF_CM * s);
+            let cheek =
+                CHEEK_ON_JAW * smoothstep(0.3 * half_mouth, 1.4 * half_mouth, p.x.abs()) / (1.0 + above * above);
+            (jaw + (1.0 - jaw) * cheek * neck) * in_front
         })
         .collect()
 }
@@ -248,14 +262,33 @@ pub(crate) fn geodesic(
     (dist, from)
 }
 
-/// The jaw hinge after anatomy.md section 4: at L0/L16 height, 1 cm behind and 1.75 cm medial of them.
+/// The jaw hinge after anatomy.md section 4: 1 cm behind and 1.75 cm medial of L0/L16, at the height
+/// of the Frankfort horizontal (the condyle sits just below the tragion, which is level with the
+/// orbitale, the orbit's lowest rim, about 1.5 cm below the outer eye corners). Where the landmarks put
+/// L0/L16 level with the eyes (a scan's contour at the ear), that is a centimetre and a half lower than
+/// L0/L16; the hinge never rises above them.
 pub fn estimate_jaw_hinge(lm: &[Vec3; 68]) -> JawHinge {
     let s = head_scale(lm);
+    let frankfort = 0.5 * (lm[36].y + lm[45].y) - FRANKFORT_BELOW_CANTHI_CM * s;
+    let at = |p: Vec3, medial: f32| Vec3::new(p.x + medial * s, p.y.min(frankfort), p.z - 1.0 * s);
     JawHinge {
-        right: lm[0] + Vec3::new(1.75, 0.0, -1.0) * s,
-        left: lm[16] + Vec3::new(-1.75, 0.0, -1.0) * s,
+        right: at(lm[0], 1.75),
+        left: at(lm[16], -1.75),
     }
 }
+
+/// The share of the cheek's tissue beside the mouth corners that the mandible carries, at the mouth
+/// line (ICT-FaceKit's scan jawOpen moves the cheek there by a quarter to a third of the jaw's motion).
+const CHEEK_ON_JAW: f32 = 0.3;
+
+/// Height above the mouth line at which the cheek's share on the jaw has halved, cm.
+const CHEEK_FALLOFF_CM: f32 = 2.3;
+
+/// Distance under the jaw line at which the neck skin is bound to the mandible at half weight, cm.
+const NECK_FALLOFF_CM: f32 = 1.6;
+
+/// How far the Frankfort horizontal (tragion to orbitale) lies below the outer eye corners, cm.
+const FRANKFORT_BELOW_CANTHI_CM: f32 = 1.5;
 
 /// Eyeball centres, [right, left]: 1.2 cm (scaled) behind the middle of each eye's landmarks.
 pub fn estimate_eye_centres(lm: &[Vec3; 68]) -> [Vec3; 2] {
