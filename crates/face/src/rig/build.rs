@@ -62,7 +62,7 @@ impl Default for RigConfig {
             bending: SpringLaw::new(0.3, 1.6, 1.0),
             lid_skin: SpringLaw::new(0.25, 2.5, 0.1),
             muscle_head: SpringLaw::new(30.0, 1.5, 0.3),
-            tissue_shear: 0.4,
+            tissue_shear: 0.2,
             tissue_normal: 6.0,
             tissue_limit_stretch: 10.0,
             jaw_tissue_factor: 6.0,
@@ -71,7 +71,7 @@ impl Default for RigConfig {
             lid_reach_cm: [1.0, 0.6],
             commissure_limit_stretch: 4.0,
             commissure_reach_cm: 0.6,
-            tissue_min_thickness: 0.6,
+            tissue_min_thickness: 0.8,
         }
     }
 }

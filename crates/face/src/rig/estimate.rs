@@ -148,14 +148,7 @@ fn jaw_weights_with_mouth(
             let out = (p.x.abs() - 0.7 * half_mouth).max(0.0) / (1.1 * half_mouth);
             let lateral = 1.0 / (1.0 + out * out);
             let in_front = smoothstep(front_z - 0.5 * s, front_z + 1.0 * s, p.z);
-            let jaw = below_mouth * neck * lateral;
-            // Above the mouth line, beside the lips, the cheek hangs on the masseter and the buccinator,
-            // which the mandible pulls down as it opens: a part of its tissue goes with the jaw, less
-            // and less towards the cheekbone. The upper lip between the corners stays on the maxilla.
-            let above = (p.y - mouth_y).max(0.0) / (CHEEK_FALLOFF_CM * s);
-            let cheek =
-                CHEEK_ON_JAW * smoothstep(0.3 * half_mouth, 1.4 * half_mouth, p.x.abs()) / (1.0 + above * above);
-            (jaw + (1.0 - jaw) * cheek * neck) * in_front
+            below_mouth * neck * lateral * in_front
         })
         .collect()
 }
@@ -276,13 +269,6 @@ pub fn estimate_jaw_hinge(lm: &[Vec3; 68]) -> JawHinge {
         left: at(lm[16], -1.75),
     }
 }
-
-/// The share of the cheek's tissue beside the mouth corners that the mandible carries, at the mouth
-/// line (ICT-FaceKit's scan jawOpen moves the cheek there by a quarter to a third of the jaw's motion).
-const CHEEK_ON_JAW: f32 = 0.3;
-
-/// Height above the mouth line at which the cheek's share on the jaw has halved, cm.
-const CHEEK_FALLOFF_CM: f32 = 2.3;
 
 /// Distance under the jaw line at which the neck skin is bound to the mandible at half weight, cm.
 const NECK_FALLOFF_CM: f32 = 1.6;
