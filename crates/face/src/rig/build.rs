@@ -58,11 +58,11 @@ pub struct RigConfig {
 impl Default for RigConfig {
     fn default() -> Self {
         Self {
-            skin: SpringLaw::new(1.0, 1.6, 0.35),
+            skin: SpringLaw::new(0.5, 1.6, 0.35),
             bending: SpringLaw::new(0.3, 1.6, 1.0),
             lid_skin: SpringLaw::new(0.25, 2.5, 0.1),
             muscle_head: SpringLaw::new(30.0, 1.5, 0.3),
-            tissue_shear: 0.2,
+            tissue_shear: 0.45,
             tissue_normal: 6.0,
             tissue_limit_stretch: 10.0,
             jaw_tissue_factor: 6.0,
@@ -87,6 +87,7 @@ impl RigConfig {
         "muscle_head",
         "tissue_shear",
         "tissue_normal",
+        "tissue_limit",
         "jaw_tissue_factor",
         "force_scale",
         "head_falloff",
@@ -112,6 +113,7 @@ impl RigConfig {
             "muscle_head" => self.muscle_head.stiffness = value,
             "tissue_shear" => self.tissue_shear = value,
             "tissue_normal" => self.tissue_normal = value,
+            "tissue_limit" if value > 1.0 => self.tissue_limit_stretch = value,
             "jaw_tissue_factor" => self.jaw_tissue_factor = value,
             "force_scale" => self.force_scale = value,
             "head_falloff" if value >= 1.0 => self.head_falloff = value,
