@@ -1,1 +1,1 @@
-pub mod mutate;
+pub(crate) mod mutate;

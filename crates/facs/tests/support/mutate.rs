@@ -9,14 +9,14 @@ use std::panic::AssertUnwindSafe;
 use std::path::PathBuf;
 
 /// xorshift64*: small, fast, the same sequence on every machine.
-pub struct Rng(u64);
+pub(crate) struct Rng(u64);
 
 impl Rng {
-    pub fn new(seed: u64) -> Rng {
+    pub(crate) fn new(seed: u64) -> Rng {
         Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
     }
 
-    pub fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         let mut x = self.0;
         x ^= x >> 12;
         x ^= x << 25;
@@ -26,7 +26,7 @@ impl Rng {
     }
 
     /// Uniform in `0..n` (`n > 0`).
-    pub fn below(&mut self, n: usize) -> usize {
+    pub(crate) fn below(&mut self, n: usize) -> usize {
         (self.next() % n.max(1) as u64) as usize
     }
 }
@@ -123,7 +123,7 @@ const NUMBERS: &[f64] = &[
 
 /// A random edit of `input`: a structural one (a value of the JSON tree replaced, removed or
 /// duplicated, or grafted from `other`) half the time when `input` is JSON, else [`mutate_bytes`].
-pub fn mutate(rng: &mut Rng, input: &[u8], other: &[u8]) -> Vec<u8> {
+pub(crate) fn mutate(rng: &mut Rng, input: &[u8], other: &[u8]) -> Vec<u8> {
     if rng.below(2) == 0
         && let Ok(mut tree) = serde_json::from_slice::<serde_json::Value>(input)
     {
@@ -218,7 +218,7 @@ fn mutate_tree(rng: &mut Rng, tree: &mut serde_json::Value, graft: Option<&serde
 }
 
 /// One to four random byte edits of `input`, sometimes spliced with `other`.
-pub fn mutate_bytes(rng: &mut Rng, input: &[u8], other: &[u8]) -> Vec<u8> {
+pub(crate) fn mutate_bytes(rng: &mut Rng, input: &[u8], other: &[u8]) -> Vec<u8> {
     let mut out = input.to_vec();
     for _ in 0..1 + rng.below(4) {
         let len = out.len();
@@ -295,11 +295,11 @@ fn quiet_panics_while_fuzzing() {
 
 /// What a target says about one input: `Ok(size)` (a size to bound, e.g. a vertex count) or
 /// `Err(message)` (a typed error's text).
-pub type Outcome = Result<usize, String>;
+pub(crate) type Outcome = Result<usize, String>;
 
 /// Iterations for a target whose default budget is `default`, scaled by `TENSION_FUZZ_ITERS`
 /// (a factor, e.g. `10` for a long run).
-pub fn budget(default: usize) -> usize {
+pub(crate) fn budget(default: usize) -> usize {
     let factor: f64 = std::env::var("TENSION_FUZZ_ITERS")
         .ok()
         .and_then(|v| v.parse().ok())
@@ -310,7 +310,13 @@ pub fn budget(default: usize) -> usize {
 /// Runs `target` on the seeds and on `iterations` mutants of them. Fails on a panic, an error
 /// message over 1,000 bytes, or an `Ok` size over `max_size`; the failing input is written to
 /// `CARGO_TARGET_TMPDIR/fuzz-NAME-failure.bin`.
-pub fn fuzz(name: &str, seeds: &[Vec<u8>], iterations: usize, max_size: usize, target: impl Fn(&[u8]) -> Outcome) {
+pub(crate) fn fuzz(
+    name: &str,
+    seeds: &[Vec<u8>],
+    iterations: usize,
+    max_size: usize,
+    target: impl Fn(&[u8]) -> Outcome,
+) {
     let seed: u64 = std::env::var("TENSION_FUZZ_SEED")
         .ok()
         .and_then(|v| v.parse().ok())

@@ -70,8 +70,10 @@ unsafe fn gather_slice(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
         let rest = &net.rest_len[s0..s0 + SLICE];
         let law = &net.law[s0..s0 + SLICE];
         for l in 0..SLICE {
-            // SAFETY: neighbours and law indices are in range by construction of the net.
+            // SAFETY: `l < SLICE` and both slices are SLICE long; neighbour indices are below
+            // the point count (`x.len()`) by construction of the net.
             let pj = unsafe { x.get_unchecked(*nbr.get_unchecked(l) as usize) };
+            // SAFETY: `l < SLICE` as above; law indices are below `laws.len()` by construction.
             let lw = unsafe { laws.get_unchecked(*law.get_unchecked(l) as usize) };
             let r = rest[l];
             let dx = pj[0] - xi[l][0];
@@ -112,6 +114,8 @@ unsafe fn gather_slice(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn gather_slice_avx2(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
+    // SAFETY: `gather_slice` is safe code; the caller has checked that the CPU has AVX2 and FMA,
+    // which is all this function's `target_feature` requires.
     unsafe { gather_slice(net, x, g) }
 }
 

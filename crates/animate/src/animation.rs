@@ -1,0 +1,171 @@
+//! What an animation is made of before it is solved: per-frame times and AU intensities, from a
+//! ramp from neutral to an AU set (or an emotion), a facs JSON timeline or an OpenFace CSV; and
+//! the default face.
+
+use std::path::Path;
+
+use face::rig::{MuscleLayout, RigConfig, RigInput};
+use face::{Face, GeneratedHead, HeadParams, generate_head};
+use facs::{AuIntensities, AuSet, IntensityScale, MuscleTable, Timeline};
+
+use crate::error::AnimateError;
+use crate::pipeline::{FrameJob, FrameSink};
+use face_render::{FacePose, FaceStyle, View};
+
+/// Vertex count of the default head used for animation (about 7k: fast to solve and bake).
+pub const DEFAULT_RESOLUTION: usize = 7_000;
+
+/// Most frames an animation may have (the `--frames` limit too): a timeline that would sample
+/// more is refused before any work.
+pub const MAX_FRAMES: usize = 100_000;
+
+/// Largest timeline file (JSON or OpenFace CSV) read, bytes.
+pub const MAX_TIMELINE_FILE_BYTES: u64 = facs::MAX_TIMELINE_FILE_BYTES;
+
+/// Frames to solve: their times (s) and AU intensities.
+#[derive(Clone, Debug, Default)]
+pub struct FramePlan {
+    /// Time of each frame, seconds.
+    pub times: Vec<f64>,
+    /// AU intensities of each frame.
+    pub intensities: Vec<AuIntensities>,
+}
+
+impl FramePlan {
+    /// Number of frames.
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+
+    /// Whether there are no frames.
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    /// From neutral (frame 0) to `set` (the last frame) in `frames` frames, linear in intensity,
+    /// frame `i` at `i / fps` seconds. One frame is the apex alone.
+    pub fn ramp(set: &AuSet, scale: &IntensityScale, frames: usize, fps: f64) -> FramePlan {
+        let apex = set.to_intensities(scale);
+        let frames = frames.max(1);
+        let mut plan = FramePlan::default();
+        for i in 0..frames {
+            let t = if frames == 1 {
+                1.0
+            } else {
+                i as f32 / (frames - 1) as f32
+            };
+            let mut at = AuIntensities::new();
+            for (au, lat, v) in apex.iter() {
+                at.set(au, lat, v * t);
+            }
+            plan.times.push(i as f64 / fps);
+            plan.intensities.push(at);
+        }
+        plan
+    }
+
+    /// A timeline sampled at `fps` from 0 to its end, at most `max_frames` frames.
+    ///
+    /// Without `max_frames` a timeline longer than [`MAX_FRAMES`] frames at `fps` is an
+    /// [`AnimateError::FrameLimit`], decided before any frame is sampled; with it, the first
+    /// `max_frames` frames are sampled however long the timeline (an end at 1e308 s included).
+    pub fn timeline(
+        timeline: &Timeline,
+        scale: &IntensityScale,
+        fps: f64,
+        max_frames: Option<usize>,
+    ) -> Result<FramePlan, AnimateError> {
+        if !(fps.is_finite() && fps > 0.0) {
+            return Err(AnimateError::FrameLimit(format!(
+                "{fps} frames per second is not a frame rate"
+            )));
+        }
+        let duration = timeline.duration();
+        // Frames 0, 1/fps, ... up to the end: floor(duration * fps) + 1 (infinite for an end past f64).
+        let whole = (duration * fps).floor() + 1.0;
+        let count = match max_frames {
+            Some(m) if !(whole.is_finite() && whole <= m as f64) => m,
+            _ if whole.is_finite() && whole <= MAX_FRAMES as f64 => whole as usize,
+            Some(m) => m,
+            None => {
+                let frames = if whole.is_finite() {
+                    format!("{whole:.0}")
+                } else {
+                    "more than 1e308".into()
+                };
+                return Err(AnimateError::FrameLimit(format!(
+                    "the timeline ends at {} s: at {fps} frames/s that is {frames} frames, more than the limit \
+                     of {MAX_FRAMES}; give --frames N (at most {MAX_FRAMES}) or a lower --fps",
+                    if duration < 1e6 {
+                        format!("{duration}")
+                    } else {
+                        format!("{duration:e}")
+                    }
+                )));
+            }
+        };
+        let mut plan = FramePlan::default();
+        for k in 0..count {
+            let t = k as f64 / fps;
+            plan.times.push(t);
+            plan.intensities.push(timeline.sample(t, scale));
+        }
+        Ok(plan)
+    }
+}
+
+/// Parses FACS notation or an emotion name (`R1+2B+4C`, `surprise`).
+pub fn parse_aus(notation: &str) -> Result<AuSet, AnimateError> {
+    AuSet::parse(notation).map_err(|source| AnimateError::Notation {
+        what: format!("--aus `{}`", facs::error::clip(notation)),
+        source,
+    })
+}
+
+/// Reads a timeline: an OpenFace CSV (by a `.csv` extension or a first line starting `frame`)
+/// or the facs JSON timeline ([`facs::load_timeline`]).
+pub fn load_timeline(path: &Path, scale: &IntensityScale) -> Result<Timeline, AnimateError> {
+    facs::load_timeline(path, scale).map_err(AnimateError::Timeline)
+}
+
+/// The default head at `resolution` vertices and its rigged face.
+pub fn default_face(resolution: usize) -> Result<(GeneratedHead, Face), AnimateError> {
+    let head = generate_head(&HeadParams::default(), resolution)?;
+    let layout = MuscleLayout::default_layout().map_err(face::RigError::from)?;
+    let face = Face::new(
+        RigInput::generated(&head),
+        &layout,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )?;
+    Ok((head, face))
+}
+
+/// Solves `plan` on `face` frame by frame (each change in the face's configured increments,
+/// warm-started from the last frame) and sends each frame to `sink` as `frame_0000.png`, ...
+pub fn solve_plan(
+    face: &mut Face,
+    plan: &FramePlan,
+    table: &MuscleTable,
+    view: View,
+    style: FaceStyle,
+    sink: &mut FrameSink,
+) -> Result<(), AnimateError> {
+    for (index, intens) in plan.intensities.iter().enumerate() {
+        let (muscles, rigid) = intens.to_status(table);
+        face.apply_status(&muscles, &rigid, |_, _| {})?;
+        let job = FrameJob {
+            index,
+            name: format!("frame_{index:04}.png"),
+            view,
+            style,
+            pose: FacePose::capture(face),
+            muscles,
+            rigid,
+        };
+        if !sink.send(job) {
+            break;
+        }
+    }
+    Ok(())
+}
