@@ -33,21 +33,23 @@
 //! assert!(solver.position(skin).x > 0.05); // the skin moved towards the muscle's origin
 //! ```
 
-pub mod error;
-pub mod increments;
-pub mod muscle;
-pub mod net;
-pub mod rigid;
-pub mod solver;
-pub mod spring;
+mod error;
+mod increments;
+mod muscle;
+mod net;
+mod rigid;
+mod solver;
+mod spring;
 pub mod synthetic;
 
 pub use error::{GpuError, NetError, SolveError};
 pub use increments::{Increment, IncrementPolicy, Increments, StatusChange};
-pub use muscle::{Fiber, Muscle, MuscleId, MuscleKind};
+pub use muscle::{Fiber, Muscle, MuscleKind, fiber_pull};
 pub use net::{FloorRecord, LawId, NO_FLOOR, NetBuilder, PointKind, SLICE, TensionNet};
-pub use rigid::{BodyId, Hinge, RigidBody};
+pub use rigid::{Hinge, RigidBody};
 #[cfg(feature = "gpu")]
-pub use solver::gpu::GpuSolver;
-pub use solver::{Acceleration, Backend, BackendChoice, ReflectionMode, SolveReport, Solver, SolverConfig, SweepStats};
-pub use spring::{ArcForce, SpringLaw};
+pub use solver::gpu::{DEFAULT_SWEEPS_PER_READBACK, GpuSolver};
+pub use solver::{
+    Acceleration, Backend, BackendChoice, ReflectionMode, SolveReport, Solver, SolverConfig, SweepStats, project_floor,
+};
+pub use spring::{ArcForce, LIMIT_GUARD, SpringLaw};

@@ -43,10 +43,6 @@ pub struct Muscle {
     pub fibers: Vec<Fiber>,
 }
 
-/// Index of a muscle in its net, in the order muscles were added.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct MuscleId(pub u32);
-
 /// Pull of one fiber on its muscle point at position `m` towards anchor `a`.
 ///
 /// The magnitude is `force` except within `taper_cm` of the anchor, where it falls linearly to zero,

@@ -54,7 +54,7 @@ pub struct FloorRecord {
 pub const NO_FLOOR: u32 = u32::MAX;
 
 /// Marks a point carried by no rigid body.
-pub const NO_BODY: u32 = u32::MAX;
+pub(crate) const NO_BODY: u32 = u32::MAX;
 
 /// Builds a [`TensionNet`] point by point and arc by arc, validating as it goes.
 #[derive(Debug, Clone)]
@@ -87,7 +87,7 @@ impl Default for NetBuilder {
 pub const SLICE: usize = 16;
 
 /// The law of padding slots: no stiffness and a limit so far away it never guards a move.
-pub const NULL_LAW: SpringLaw = SpringLaw {
+pub(crate) const NULL_LAW: SpringLaw = SpringLaw {
     stiffness: 0.0,
     limit_stretch: 1.0e30,
     compression: 1.0,

@@ -35,7 +35,3 @@ pub struct RigidBody {
     /// The bone points it carries.
     pub points: Vec<u32>,
 }
-
-/// Index of a rigid body in its net.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct BodyId(pub u32);

@@ -29,7 +29,7 @@ pub struct SpringLaw {
     /// Factor in (0, 1] applied to the stiffness in compression.
     pub compression: f32,
     /// Padding so the record is 16 bytes in both Rust and WGSL.
-    pub _pad: f32,
+    pub(crate) _pad: f32,
 }
 
 /// Tension and tangent stiffness of an arc at one length.

@@ -99,7 +99,7 @@ fn force_handed_on_along_an_arc_vanishes_when_the_move_is_at_90_degrees() {
     let net = b.build().unwrap();
     let force_on_j = |xi: Vec3| {
         let x = [[xi.x, xi.y, xi.z, 0.0], [1.0, 0.0, 0.0, 0.0]];
-        solver::cpu::gather(&net, &x, Vec3::ZERO, j as usize).0
+        net.arc_force(&x, j)
     };
     let d = 1.0e-2;
     let along = force_on_j(Vec3::new(-d, 0.0, 0.0)).length();

@@ -2,24 +2,24 @@
 //!
 //! [`Solver`] owns a [`TensionNet`] and its changing state. [`Solver::solve`] repeats relaxation
 //! sweeps from the last state (a warm start) until the largest residual move falls below a tolerance
-//! relative to the mean arc length, or an iteration cap is hit (reported as not converged). The
-//! sweep itself is in [`cpu`] (the readable reference) and [`parallel`] (threads, SIMD-friendly loop),
-//! which compute the same sweep on the same layout; [`wave`] is the paper's one-pass reflection wave.
-//! `gpu` (feature `gpu`) runs the same sweep in WGSL compute shaders, chosen by [`Backend::Gpu`].
+//! relative to the mean arc length, or an iteration cap is hit (reported as not converged). One phase
+//! per file: [`schedule`] (the Chebyshev weights and the stop rules, which every path drives),
+//! [`forces`] (the external forces, assembled once), [`reference`] (the readable reference sweep),
+//! [`parallel`] (threads; portable and AVX-512 loops over the same layout), [`wave`] (the paper's
+//! one-pass reflection wave) and `gpu` (feature `gpu`: the same sweep in WGSL compute shaders,
+//! chosen by [`Backend::Gpu`]).
 
-pub mod cpu;
-#[cfg(feature = "gpu")]
-pub mod gpu;
-pub mod parallel;
-pub mod wave;
+mod forces;
+pub(crate) mod gpu;
+mod parallel;
+mod reference;
+mod schedule;
+mod wave;
 
 use crate::error::{GpuError, NetError, SolveError};
-use crate::muscle::{MuscleKind, fiber_pull};
 use crate::net::{FloorRecord, NO_BODY, NO_FLOOR, TensionNet};
 use glam::Vec3;
-
-/// Sweeps without a 1% improvement of the best residual after which acceleration is switched off.
-const STALL_SWEEPS: u32 = 400;
+use schedule::{Observed, Schedule, Step};
 
 /// Which implementation runs the relaxation sweep.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -145,7 +145,7 @@ pub struct SolveReport {
 
 /// Inputs of one sweep (the state it reads).
 #[derive(Debug, Clone, Copy)]
-pub struct SweepInput<'a> {
+pub(crate) struct SweepInput<'a> {
     /// Positions now.
     pub x: &'a [[f32; 4]],
     /// Positions one sweep ago (for Chebyshev).
@@ -445,39 +445,14 @@ impl Solver {
         }
     }
 
-    /// Recomputes the external force of every forced point: applied forces plus fiber pulls.
+    /// Recomputes the external force of every forced point: fiber pulls plus applied forces.
     fn update_external_forces(&mut self) {
         for &p in &self.forced {
             self.ext[p as usize] = [0.0; 4];
         }
         self.forced.clear();
-        for (m, muscle) in self.net.muscles.iter().enumerate() {
-            let force = self.activations[m] * muscle.max_force;
-            if force == 0.0 {
-                continue;
-            }
-            let normal = match muscle.kind {
-                MuscleKind::Linear => Vec3::ZERO,
-                MuscleKind::Sphincter { normal } => normal,
-            };
-            for (f, fiber) in muscle.fibers.iter().enumerate() {
-                let mp = Vec3::from_slice(&self.x[fiber.muscle_point as usize]);
-                let anchor = Vec3::from_slice(&self.x[fiber.anchor as usize]);
-                let pull = fiber_pull(mp, anchor, force, self.net.fiber_taper[m][f], normal);
-                let e = &mut self.ext[fiber.muscle_point as usize];
-                e[0] += pull.x;
-                e[1] += pull.y;
-                e[2] += pull.z;
-                self.forced.push(fiber.muscle_point);
-            }
-        }
-        for &(p, f) in &self.applied {
-            let e = &mut self.ext[p as usize];
-            e[0] += f.x;
-            e[1] += f.y;
-            e[2] += f.z;
-            self.forced.push(p);
-        }
+        let fibers = forces::fiber_records(&self.net, &self.activations);
+        forces::sum_external_forces(&fibers, &self.applied, &self.x, &mut self.ext, &mut self.forced);
     }
 
     /// External force on each point at the current state (fiber pulls plus applied forces).
@@ -498,7 +473,7 @@ impl Solver {
             omega: 1.0,
         };
         let stats = match self.config.backend {
-            Backend::Reference => cpu::sweep(&self.net, &input, &mut self.out),
+            Backend::Reference => reference::sweep(&self.net, &input, &mut self.out),
             // A diagnostic: the GPU path computes the same residual, so the CPU twin answers.
             Backend::Parallel | Backend::Gpu => parallel::sweep(&self.net, &input, &mut self.out, self.pool.as_deref()),
         };
@@ -536,7 +511,7 @@ impl Solver {
             omega,
         };
         let stats = match self.config.backend {
-            Backend::Reference => cpu::sweep(&self.net, &input, &mut self.out),
+            Backend::Reference => reference::sweep(&self.net, &input, &mut self.out),
             Backend::Parallel | Backend::Gpu => parallel::sweep(&self.net, &input, &mut self.out, self.pool.as_deref()),
         };
         if let Some(point) = stats.non_finite {
@@ -575,22 +550,8 @@ impl Solver {
             #[cfg(not(feature = "gpu"))]
             return Err(GpuError::NotBuilt.into());
         }
-        let tol_cm = self.config.tolerance * self.net.mean_rest_len;
-        let (mut rho, delay) = match self.config.acceleration {
-            Acceleration::None => (None, u32::MAX),
-            Acceleration::Chebyshev { rho, delay } => (rho, delay.max(2)),
-        };
-        let auto_rho = rho.is_none();
+        let mut schedule = Schedule::new(&self.config, self.net.mean_rest_len);
         self.prev.copy_from_slice(&self.x);
-        let mut omega = 1.0f32;
-        let mut since_restart = 0u32;
-        let mut first_residual = None;
-        let mut last_norm = 0.0f64;
-        let mut last_residual = f32::INFINITY;
-        // Chebyshev can fall into a slow cycle where constraints switch on and off; when the best
-        // residual has not improved for a while, the rest of the solve runs plain (damped) Jacobi.
-        let mut best = f32::INFINITY;
-        let mut since_best = 0u32;
         let mut report = SolveReport {
             converged: false,
             sweeps: 0,
@@ -598,57 +559,19 @@ impl Solver {
             largest_move_cm: 0.0,
         };
         for sweep in 0..max_sweeps {
-            let accelerating = since_restart >= delay && rho.is_some() && since_best < STALL_SWEEPS;
-            if accelerating {
-                let r2 = rho.unwrap_or(0.0).powi(2);
-                omega = if since_restart == delay {
-                    2.0 / (2.0 - r2)
-                } else {
-                    4.0 / (4.0 - r2 * omega)
-                };
-            } else {
-                omega = 1.0;
-            }
+            let (omega, accelerating) = schedule.plan();
             let stats = self.sweep_with(omega, sweep)?;
-            report.sweeps = sweep + 1;
-            report.residual = stats.residual_max / self.net.mean_rest_len;
-            report.largest_move_cm = stats.move_max;
-            let first = *first_residual.get_or_insert(stats.residual_max.max(f32::MIN_POSITIVE));
-            if stats.residual_max <= tol_cm {
-                report.converged = true;
-                return Ok(report);
+            let observed = Observed {
+                residual_max: stats.residual_max,
+                residual_sq: stats.residual_sq,
+                move_max: stats.move_max,
+            };
+            match schedule.observe(sweep, observed, accelerating, &mut report) {
+                Step::Continue => {}
+                Step::ResetPrev => self.prev.copy_from_slice(&self.x),
+                Step::Converged => return Ok(report),
+                Step::Diverged(e) => return Err(e),
             }
-            let growth = stats.residual_max / first;
-            if growth > 1.0e4 && stats.residual_max > self.net.mean_rest_len {
-                return Err(SolveError::Diverged {
-                    sweep,
-                    largest_move_cm: stats.move_max,
-                    growth,
-                });
-            }
-            if stats.residual_max < 0.99 * best {
-                best = stats.residual_max;
-                since_best = 0;
-            } else if since_best < STALL_SWEEPS {
-                since_best += 1;
-                if since_best == STALL_SWEEPS {
-                    self.prev.copy_from_slice(&self.x);
-                }
-            }
-            let norm = stats.residual_sq.sqrt();
-            if !accelerating && auto_rho && since_restart + 1 == delay && last_norm > 0.0 {
-                rho = Some(((norm / last_norm) as f32).clamp(0.5, 0.9995));
-            }
-            if accelerating && stats.residual_max > 2.0 * last_residual {
-                // The estimate was too optimistic: restart with a larger spectral radius.
-                rho = rho.map(|r| 0.5 * (1.0 + r));
-                since_restart = 0;
-                self.prev.copy_from_slice(&self.x);
-            } else {
-                since_restart += 1;
-            }
-            last_norm = norm;
-            last_residual = stats.residual_max;
         }
         Ok(report)
     }

@@ -5,13 +5,13 @@
 //! breadth-first order, each point moving once using its neighbours' newest positions. It is kept
 //! as a comparison to the relaxation sweeps, which iterate the same local rule to equilibrium.
 
-use super::{SolveReport, Solver, cpu};
+use super::{SolveReport, Solver, reference};
 use crate::error::SolveError;
 use glam::Vec3;
 use std::collections::VecDeque;
 
 /// Runs one reflection wave and reports the residual it leaves behind.
-pub fn one_pass(solver: &mut Solver) -> Result<SolveReport, SolveError> {
+pub(super) fn one_pass(solver: &mut Solver) -> Result<SolveReport, SolveError> {
     let gamma = solver.config().gamma;
     let super::WaveParts {
         net,
@@ -34,7 +34,7 @@ pub fn one_pass(solver: &mut Solver) -> Result<SolveReport, SolveError> {
         let i = i as usize;
         if net.kinds()[i].is_free() {
             let e = Vec3::from_slice(&ext[i]);
-            let (force, k_sum, min_slack) = cpu::gather(net, x, e, i);
+            let (force, k_sum, min_slack) = reference::gather(net, x, e, i);
             let input = super::SweepInput {
                 x,
                 prev: x,
@@ -43,7 +43,7 @@ pub fn one_pass(solver: &mut Solver) -> Result<SolveReport, SolveError> {
                 gamma,
                 omega: 1.0,
             };
-            let (new, _) = cpu::advance(net, &input, i, force, k_sum, min_slack);
+            let (new, _) = reference::advance(net, &input, i, force, k_sum, min_slack);
             if !new.is_finite() {
                 return Err(SolveError::NonFinite {
                     sweep: 0,

@@ -76,12 +76,9 @@ struct Control {
     since_best: u32,
 }
 
-const MAX_BATCH: u32 = 64u;
-const MAX_LAWS: u32 = 1024u;
-const NONE: u32 = 0xffffffffu;
-const NO_FLOOR: u32 = 0xffffffffu;
-const FIXED_BIT: u32 = 0x80000000u;
-const LIMIT_GUARD: f32 = 1.0e-4;
+// MAX_BATCH, MAX_LAWS, NONE, NO_FLOOR, FIXED_BIT, LIMIT_GUARD, SLICE, the workgroup sizes, the
+// schedule's thresholds and the halt reasons are generated from their Rust twins
+// (records::wgsl_constants) and prefixed to every stage: never typed here.
 const BIG: f32 = 1.0e38;
 
 struct Reduce {

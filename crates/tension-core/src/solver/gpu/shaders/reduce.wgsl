@@ -1,25 +1,18 @@
 // reduce.wgsl: the convergence reduction of one sweep and the controller of the batch, the twin of
-// the checks in Solver::solve_for. One workgroup folds the relax workgroups' partial records in a fixed
-// order into the sweep's record (stats[slot]); its first thread then halts the batch on anything that
+// the stop rules of solver/schedule.rs (Schedule::observe), with its thresholds. One workgroup folds
+// the relax workgroups' partial records in a fixed order into the sweep's record (stats[slot]); its first thread then halts the batch on anything that
 // ends the solve or changes the Chebyshev schedule (converged, non-finite, diverging, a restart, a stall),
 // so the sweeps the CPU planned after it do not run.
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read_write> reduce: Reduce;
 
-const WG: u32 = 256u;
-const STALL_SWEEPS: u32 = 400u;
-const CONVERGED: u32 = 1u;
-const NON_FINITE_POSITION: u32 = 2u;
-const NON_FINITE_FORCE: u32 = 3u;
-const DIVERGED: u32 = 4u;
-const SCHEDULE: u32 = 5u;
 
 var<workgroup> wg_halted: u32;
-var<workgroup> wg_res_max: array<f32, WG>;
-var<workgroup> wg_res_sq: array<f32, WG>;
-var<workgroup> wg_move: array<f32, WG>;
-var<workgroup> wg_bad: array<u32, WG>;
+var<workgroup> wg_res_max: array<f32, REDUCE_WG>;
+var<workgroup> wg_res_sq: array<f32, REDUCE_WG>;
+var<workgroup> wg_move: array<f32, REDUCE_WG>;
+var<workgroup> wg_bad: array<u32, REDUCE_WG>;
 
 fn halt(reason: u32) {
     reduce.control.halted = 1u;
@@ -27,7 +20,7 @@ fn halt(reason: u32) {
     reduce.control.reason = reason;
 }
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(REDUCE_WG)
 fn main(@builtin(local_invocation_index) lid: u32) {
     if lid == 0u {
         wg_halted = reduce.control.halted;
@@ -36,7 +29,7 @@ fn main(@builtin(local_invocation_index) lid: u32) {
         return;
     }
     var r = SweepRecord(0.0, 0.0, 0.0, NONE);
-    for (var p = lid; p < params.partial_count; p += WG) {
+    for (var p = lid; p < params.partial_count; p += REDUCE_WG) {
         let q = reduce.partials[p];
         r.residual_max = max(r.residual_max, q.residual_max);
         r.residual_sq = r.residual_sq + q.residual_sq;
@@ -47,7 +40,7 @@ fn main(@builtin(local_invocation_index) lid: u32) {
     wg_res_sq[lid] = r.residual_sq;
     wg_move[lid] = r.move_max;
     wg_bad[lid] = r.non_finite;
-    for (var width = WG / 2u; width > 0u; width = width / 2u) {
+    for (var width = REDUCE_WG / 2u; width > 0u; width = width / 2u) {
         workgroupBarrier();
         if lid < width {
             wg_res_max[lid] = max(wg_res_max[lid], wg_res_max[lid + width]);
@@ -80,12 +73,12 @@ fn main(@builtin(local_invocation_index) lid: u32) {
         return;
     }
     let growth = res / reduce.control.first_residual;
-    if growth > 1.0e4 && res > params.mean_rest_len {
+    if growth > DIVERGED_GROWTH && res > params.mean_rest_len {
         halt(DIVERGED);
         return;
     }
     var event = false;
-    if res < 0.99 * reduce.control.best {
+    if res < IMPROVEMENT * reduce.control.best {
         if reduce.control.since_best >= STALL_SWEEPS {
             event = true; // acceleration comes back on
         }
@@ -97,7 +90,7 @@ fn main(@builtin(local_invocation_index) lid: u32) {
             event = true; // stalled: the rest runs plain
         }
     }
-    if params.accelerating != 0u && res > 2.0 * reduce.control.last_residual {
+    if params.accelerating != 0u && res > RESTART_GROWTH * reduce.control.last_residual {
         event = true; // restart with a larger spectral radius
     }
     reduce.control.last_residual = res;

@@ -13,7 +13,7 @@ use glam::Vec3;
 ///
 /// Also returns the smallest remaining slack (cm) of its arcs before their limit stretch.
 #[inline]
-pub fn gather(net: &TensionNet, x: &[[f32; 4]], ext: Vec3, i: usize) -> (Vec3, f32, f32) {
+pub(super) fn gather(net: &TensionNet, x: &[[f32; 4]], ext: Vec3, i: usize) -> (Vec3, f32, f32) {
     let xi = Vec3::from_slice(&x[i]);
     let mut force = ext;
     let mut k_sum = 0.0f32;
@@ -39,7 +39,14 @@ pub fn gather(net: &TensionNet, x: &[[f32; 4]], ext: Vec3, i: usize) -> (Vec3, f
 /// Advances point `i` from `x` given its gathered force, spring sum and slack: returns its new position
 /// and its residual (the length of the plain, unaccelerated projected move).
 #[inline]
-pub fn advance(net: &TensionNet, input: &SweepInput, i: usize, force: Vec3, k_sum: f32, min_slack: f32) -> (Vec3, f32) {
+pub(super) fn advance(
+    net: &TensionNet,
+    input: &SweepInput,
+    i: usize,
+    force: Vec3,
+    k_sum: f32,
+    min_slack: f32,
+) -> (Vec3, f32) {
     let xi = Vec3::from_slice(&input.x[i]);
     let dl = if k_sum > 0.0 { force / k_sum } else { Vec3::ZERO };
     let floor = &input.floors[i];
@@ -59,7 +66,7 @@ pub fn advance(net: &TensionNet, input: &SweepInput, i: usize, force: Vec3, k_su
 }
 
 /// One reference sweep over all points, writing the new positions to `out`.
-pub fn sweep(net: &TensionNet, input: &SweepInput, out: &mut [[f32; 4]]) -> SweepStats {
+pub(super) fn sweep(net: &TensionNet, input: &SweepInput, out: &mut [[f32; 4]]) -> SweepStats {
     let mut stats = SweepStats::default();
     for (i, o) in out.iter_mut().enumerate().take(net.point_count()) {
         if !net.kinds[i].is_free() {
@@ -73,4 +80,12 @@ pub fn sweep(net: &TensionNet, input: &SweepInput, out: &mut [[f32; 4]]) -> Swee
         *o = [new.x, new.y, new.z, 0.0];
     }
     stats
+}
+
+impl TensionNet {
+    /// The force the arcs of `point` exert on it at positions `x` (one `[x, y, z, 0]` record per
+    /// point), as the reference sweep gathers it: each arc's tension along the arc, summed.
+    pub fn arc_force(&self, x: &[[f32; 4]], point: u32) -> Vec3 {
+        gather(self, x, Vec3::ZERO, point as usize).0
+    }
 }

@@ -17,12 +17,11 @@
 @group(0) @binding(8) var<uniform> laws: Laws;
 @group(0) @binding(9) var<storage, read_write> reduce: Reduce;
 
-const WG: u32 = 256u;
 var<workgroup> wg_halted: u32;
-var<workgroup> wg_res_max: array<f32, WG>;
-var<workgroup> wg_res_sq: array<f32, WG>;
-var<workgroup> wg_move: array<f32, WG>;
-var<workgroup> wg_bad: array<u32, WG>;
+var<workgroup> wg_res_max: array<f32, RELAX_WG>;
+var<workgroup> wg_res_sq: array<f32, RELAX_WG>;
+var<workgroup> wg_move: array<f32, RELAX_WG>;
+var<workgroup> wg_bad: array<u32, RELAX_WG>;
 
 // SpringLaw::eval: tension and tangent stiffness at length `len` for rest length `rest`.
 fn eval_law(law: SpringLaw, len: f32, rest: f32) -> vec2<f32> {
@@ -50,7 +49,7 @@ fn project_floor(p: vec3<f32>, floor: FloorRecord) -> vec3<f32> {
     return p;
 }
 
-@compute @workgroup_size(256)
+@compute @workgroup_size(RELAX_WG)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation_index) lid: u32,
         @builtin(workgroup_id) wid: vec3<u32>) {
     if lid == 0u {
@@ -69,14 +68,14 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation
         if (row_info & FIXED_BIT) != 0u {
             out[i] = x[i];
         } else {
-            // cpu::gather
+            // reference::gather
             let degree = row_info & ~FIXED_BIT;
-            let base = rows[i / 16u] + i % 16u;
+            let base = rows[i / SLICE] + i % SLICE;
             var force = ext[i].xyz;
             var k_sum = 0.0;
             var min_slack = BIG;
             for (var c = 0u; c < degree; c++) {
-                let s = slots[base + c * 16u];
+                let s = slots[base + c * SLICE];
                 let law = laws.laws[s.law];
                 let d = x[s.neighbour].xyz - xi;
                 let len = length3(d);
@@ -91,7 +90,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation
                     min_slack = min(min_slack, slack);
                 }
             }
-            // cpu::advance
+            // reference::advance
             var dl = vec3<f32>(0.0);
             if k_sum > 0.0 {
                 dl = force / k_sum;
@@ -123,7 +122,7 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation
     wg_res_sq[lid] = res * res;
     wg_move[lid] = moved;
     wg_bad[lid] = bad;
-    for (var width = WG / 2u; width > 0u; width = width / 2u) {
+    for (var width = RELAX_WG / 2u; width > 0u; width = width / 2u) {
         workgroupBarrier();
         if lid < width {
             wg_res_max[lid] = max(wg_res_max[lid], wg_res_max[lid + width]);

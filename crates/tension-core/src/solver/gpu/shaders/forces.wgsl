@@ -18,7 +18,7 @@ fn fiber_pull(m: vec3<f32>, a: vec3<f32>, force: f32, taper_cm: f32, plane_norma
     return d * (force / max(len, taper_cm));
 }
 
-@compute @workgroup_size(64)
+@compute @workgroup_size(FORCES_WG)
 fn main(@builtin(global_invocation_id) gid: vec3<u32>) {
     let f = gid.x;
     if f >= params.forced_count || reduce.control.halted != 0u {

@@ -1,0 +1,156 @@
+//! The Chebyshev schedule and the stop rules of a solve, written once: the CPU loop
+//! ([`super::Solver::solve_for`]) drives it sweep by sweep, the GPU path replays it over the
+//! records a batch reads back, and `reduce.wgsl` halts a batch on the same thresholds, which are
+//! generated into WGSL from the constants here (see `gpu::records::wgsl_constants`).
+
+use super::{Acceleration, SolveReport, SolverConfig};
+use crate::error::SolveError;
+
+/// Sweeps without a 1% improvement of the best residual after which acceleration is switched off.
+pub(crate) const STALL_SWEEPS: u32 = 400;
+/// The best residual counts as improved when a sweep's residual is below this share of it.
+pub(crate) const IMPROVEMENT: f32 = 0.99;
+/// An accelerated sweep whose residual grows past this multiple of the last one restarts the
+/// schedule with a larger spectral radius.
+pub(crate) const RESTART_GROWTH: f32 = 2.0;
+/// A solve diverges when its residual grows past this multiple of its first sweep's...
+pub(crate) const DIVERGED_GROWTH: f32 = 1.0e4;
+// ... and is larger than the mean arc rest length.
+
+/// The smallest and largest spectral radius an estimate may give.
+const RHO_RANGE: (f32, f32) = (0.5, 0.9995);
+
+/// The reductions of one sweep the schedule reads.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Observed {
+    /// Largest residual move, cm.
+    pub(crate) residual_max: f32,
+    /// Sum of squared residual moves, cm^2.
+    pub(crate) residual_sq: f64,
+    /// Largest actual move, cm.
+    pub(crate) move_max: f32,
+}
+
+/// What a sweep's record means for the solve.
+#[derive(Debug)]
+pub(crate) enum Step {
+    /// Go on.
+    Continue,
+    /// Go on, with prev set to x first (a restart or a stall).
+    ResetPrev,
+    /// The residual is below tolerance: the solve is done.
+    Converged,
+    /// The residual grew without bound.
+    Diverged(SolveError),
+}
+
+/// The state of a solve's loop: the spectral radius, the Chebyshev weight, and what the stop rules
+/// remember of earlier sweeps.
+#[derive(Debug, Clone)]
+pub(crate) struct Schedule {
+    pub(crate) rho: Option<f32>,
+    delay: u32,
+    auto_rho: bool,
+    omega: f32,
+    pub(crate) since_restart: u32,
+    pub(crate) first_residual: Option<f32>,
+    last_norm: f64,
+    pub(crate) last_residual: f32,
+    pub(crate) best: f32,
+    pub(crate) since_best: u32,
+    tol_cm: f32,
+    mean: f32,
+}
+
+impl Schedule {
+    /// The schedule at the start of a solve of a net with mean arc rest length `mean_rest_len`.
+    pub(crate) fn new(config: &SolverConfig, mean_rest_len: f32) -> Self {
+        let (rho, delay) = match config.acceleration {
+            Acceleration::None => (None, u32::MAX),
+            Acceleration::Chebyshev { rho, delay } => (rho, delay.max(2)),
+        };
+        Self {
+            rho,
+            delay,
+            auto_rho: rho.is_none(),
+            omega: 1.0,
+            since_restart: 0,
+            first_residual: None,
+            last_norm: 0.0,
+            last_residual: f32::INFINITY,
+            best: f32::INFINITY,
+            since_best: 0,
+            tol_cm: config.tolerance * mean_rest_len,
+            mean: mean_rest_len,
+        }
+    }
+
+    /// The weight of the next sweep and whether it is accelerated.
+    pub(crate) fn plan(&mut self) -> (f32, bool) {
+        let accelerating = self.since_restart >= self.delay && self.rho.is_some() && self.since_best < STALL_SWEEPS;
+        if accelerating {
+            let r2 = self.rho.unwrap_or(0.0).powi(2);
+            self.omega = if self.since_restart == self.delay {
+                2.0 / (2.0 - r2)
+            } else {
+                4.0 / (4.0 - r2 * self.omega)
+            };
+        } else {
+            self.omega = 1.0;
+        }
+        (self.omega, accelerating)
+    }
+
+    /// Whether the spectral radius is estimated from this sweep's record (so the next sweep's weight
+    /// cannot be planned before it is read back).
+    pub(crate) fn estimates_rho(&self, accelerating: bool) -> bool {
+        !accelerating && self.auto_rho && self.since_restart + 1 == self.delay
+    }
+
+    /// Takes in sweep `sweep`'s reductions (planned by the last [`Schedule::plan`], `accelerating`
+    /// as it said), updates `report`, and says what the solve does next.
+    pub(crate) fn observe(&mut self, sweep: u32, s: Observed, accelerating: bool, report: &mut SolveReport) -> Step {
+        let r = s.residual_max;
+        report.sweeps = sweep + 1;
+        report.residual = r / self.mean;
+        report.largest_move_cm = s.move_max;
+        let first = *self.first_residual.get_or_insert(r.max(f32::MIN_POSITIVE));
+        if r <= self.tol_cm {
+            report.converged = true;
+            return Step::Converged;
+        }
+        let growth = r / first;
+        if growth > DIVERGED_GROWTH && r > self.mean {
+            return Step::Diverged(SolveError::Diverged {
+                sweep,
+                largest_move_cm: s.move_max,
+                growth,
+            });
+        }
+        // Chebyshev can fall into a slow cycle where constraints switch on and off; when the best
+        // residual has not improved for a while, the rest of the solve runs plain (damped) Jacobi.
+        let mut reset = false;
+        if r < IMPROVEMENT * self.best {
+            self.best = r;
+            self.since_best = 0;
+        } else if self.since_best < STALL_SWEEPS {
+            self.since_best += 1;
+            reset |= self.since_best == STALL_SWEEPS;
+        }
+        let norm = s.residual_sq.sqrt();
+        if self.estimates_rho(accelerating) && self.last_norm > 0.0 {
+            self.rho = Some(((norm / self.last_norm) as f32).clamp(RHO_RANGE.0, RHO_RANGE.1));
+        }
+        if accelerating && r > RESTART_GROWTH * self.last_residual {
+            // The estimate was too optimistic: restart with a larger spectral radius.
+            self.rho = self.rho.map(|r| 0.5 * (1.0 + r));
+            self.since_restart = 0;
+            reset = true;
+        } else {
+            self.since_restart += 1;
+        }
+        self.last_norm = norm;
+        self.last_residual = r;
+        if reset { Step::ResetPrev } else { Step::Continue }
+    }
+}
