@@ -377,14 +377,26 @@ fn overflowing_positions_are_an_error_on_both_and_keep_the_last_valid_state() {
     }
 }
 
-/// With an adapter, Auto and Gpu resolve to the GPU; without one (e.g. `WGPU_BACKEND=metal` on
-/// Linux), Auto falls back to the CPU with a notice and a GPU solve is a typed error.
+/// With an adapter, Gpu resolves to the GPU, and Auto too unless the adapter is a software one
+/// (by its device type), where Auto settles for the CPU with a notice; without one (e.g.
+/// `WGPU_BACKEND=metal` on Linux), Auto falls back to the CPU with a notice and a GPU solve is a
+/// typed error.
 #[test]
 fn backend_choice_resolves_to_the_gpu_or_falls_back_with_a_notice() {
     assert_eq!(BackendChoice::Cpu.resolve().unwrap(), (Backend::Parallel, None));
-    if GpuSolver::new().is_ok() {
+    if let Ok(gpu) = GpuSolver::new() {
         assert_eq!(BackendChoice::Gpu.resolve().unwrap(), (Backend::Gpu, None));
-        assert_eq!(BackendChoice::Auto.resolve().unwrap(), (Backend::Gpu, None));
+        let (backend, notice) = BackendChoice::Auto.resolve().unwrap();
+        if gpu.is_software() {
+            assert_eq!(backend, Backend::Parallel);
+            let notice = notice.expect("a notice saying why");
+            assert!(
+                notice.contains("software") && notice.contains(gpu.adapter_name()),
+                "{notice}"
+            );
+        } else {
+            assert_eq!((backend, notice), (Backend::Gpu, None));
+        }
         return;
     }
     let (backend, notice) = BackendChoice::Auto.resolve().unwrap();

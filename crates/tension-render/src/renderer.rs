@@ -243,7 +243,7 @@ impl Renderer {
     /// The adapter in one line, e.g. `"llvmpipe (LLVM 19.1.7, 256 bits) (Vulkan)"`.
     pub fn adapter_summary(&self) -> String {
         match &self.adapter_info {
-            Some(i) => format!("{} ({:?})", i.name, i.backend),
+            Some(i) => tension_gpu::describe(i),
             None => "shared device".to_owned(),
         }
     }

@@ -13,6 +13,7 @@ use std::time::Instant;
 use animate::progress::bar;
 use anyhow::{Context, Result, bail};
 use clap::{Parser, ValueEnum};
+use tension_core::BackendChoice;
 
 use animate::animation::{DEFAULT_RESOLUTION, FramePlan, load_timeline, parse_aus, solve_plan};
 use animate::fig4;
@@ -27,55 +28,50 @@ use face_render::{SheetLayout, contact_sheet};
 use facs::{IntensityScale, MuscleTable, RigidStatus, muscle_status_csv_header};
 use tension_render::RenderConfig;
 
-/// Which solver runs the tension net.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum Backend {
-    /// The GPU solver on a hardware adapter, else the parallel CPU solver (with a one-line notice).
-    Auto,
-    /// The parallel CPU solver.
-    Cpu,
-    /// The GPU solver (WGSL compute); no adapter, or a build without it, is an error.
-    Gpu,
+/// Which solver runs the tension net: tension-core's [`BackendChoice`] on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+struct BackendArg(BackendChoice);
+
+impl ValueEnum for BackendArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        &[
+            BackendArg(BackendChoice::Auto),
+            BackendArg(BackendChoice::Cpu),
+            BackendArg(BackendChoice::Gpu),
+        ]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        use clap::builder::PossibleValue;
+        Some(match self.0 {
+            BackendChoice::Auto => PossibleValue::new("auto")
+                .help("The GPU solver on a hardware adapter, else the parallel CPU solver (with a one-line notice)"),
+            BackendChoice::Cpu => PossibleValue::new("cpu").help("The parallel CPU solver"),
+            BackendChoice::Gpu => PossibleValue::new("gpu")
+                .help("The GPU solver (WGSL compute); no adapter, or a build without it, is an error"),
+        })
+    }
 }
 
-/// The solver backend for `choice`, with the notice to print when `auto` settles for the CPU.
-/// `auto` passes over software adapters (lavapipe, SwiftShader): the parallel CPU solver is
-/// faster than a software rasteriser's compute.
-fn solver_backend(choice: Backend) -> Result<(tension_core::Backend, Option<String>)> {
-    use tension_core::{Backend as B, BackendChoice};
-    match choice {
-        Backend::Cpu => Ok((B::Parallel, None)),
-        Backend::Gpu => BackendChoice::Gpu
+impl std::fmt::Display for BackendArg {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.to_possible_value().expect("every choice has a name");
+        f.write_str(v.get_name())
+    }
+}
+
+/// The solver backend for `choice`, with the notice to print when `auto` settles for the CPU: the
+/// one adapter policy of tension-core (software adapters such as lavapipe are passed over, told by
+/// wgpu's device type).
+fn solver_backend(choice: BackendArg) -> Result<(tension_core::Backend, Option<String>)> {
+    match choice.0 {
+        BackendChoice::Gpu => choice
+            .0
             .resolve()
-            .map(|(b, _)| (b, None))
             .map_err(|e| anyhow::anyhow!("--backend gpu: the GPU solver cannot run here: {e}")),
-        Backend::Auto => {
-            let (b, notice) = BackendChoice::Auto.resolve().unwrap_or((B::Parallel, None));
-            if b != B::Gpu {
-                return Ok((B::Parallel, notice.or_else(|| Some("using the CPU solver".into()))));
-            }
-            let probe = BackendChoice::Gpu.resolve().map(|_| ()).ok();
-            let software = tension_render::Renderer::new(RenderConfig {
-                width: 1,
-                height: 1,
-                msaa: false,
-            })
-            .map(|r| {
-                let s = r.adapter_summary().to_ascii_lowercase();
-                ["llvmpipe", "lavapipe", "swiftshader", "software"]
-                    .iter()
-                    .any(|n| s.contains(n))
-            })
-            .unwrap_or(true);
-            if probe.is_none() || software {
-                Ok((
-                    B::Parallel,
-                    Some("using the CPU solver: the only GPU adapter is a software one".into()),
-                ))
-            } else {
-                Ok((B::Gpu, None))
-            }
-        }
+        other => Ok(other
+            .resolve()
+            .unwrap_or((tension_core::Backend::Parallel, Some("using the CPU solver".into())))),
     }
 }
 
@@ -196,8 +192,8 @@ struct Args {
     #[arg(long, value_name = "FILE")]
     muscles_csv: Option<PathBuf>,
     /// Solver backend.
-    #[arg(long, value_enum, default_value_t = Backend::Auto)]
-    backend: Backend,
+    #[arg(long, value_enum, default_value_t = BackendArg(BackendChoice::Auto))]
+    backend: BackendArg,
     /// Render threads, each with its own device (a software rasteriser draws two frames at once
     /// faster than one after the other).
     #[arg(long, value_name = "N", default_value_t = 2, value_parser = clap::value_parser!(u32).range(1..=8))]

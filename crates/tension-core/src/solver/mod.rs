@@ -34,33 +34,49 @@ pub enum Backend {
     Gpu,
 }
 
-/// Which backend a user asked for; [`BackendChoice::resolve`] turns it into a [`Backend`].
+/// Which backend a user asked for; [`BackendChoice::resolve`] turns it into a [`Backend`] by the
+/// one adapter policy of `tension-gpu` (shared with the renderer and the `animate` binary).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum BackendChoice {
-    /// The GPU if there is an adapter, else the parallel CPU sweep (with a notice saying why).
+    /// The GPU on a hardware adapter; else the parallel CPU sweep, with a notice saying why (no
+    /// adapter, or only a software one: the CPU sweep outruns a software rasteriser's compute).
     #[default]
     Auto,
     /// The parallel CPU sweep.
     Cpu,
-    /// The GPU; no adapter is an error.
+    /// The GPU on whatever adapter there is, software included; none is an error.
     Gpu,
 }
 
 impl BackendChoice {
-    /// The backend to use, plus a one-line notice when `Auto` falls back to the CPU.
+    /// The backend to use, plus a one-line notice when `Auto` settles for the CPU.
     pub fn resolve(self) -> Result<(Backend, Option<String>), GpuError> {
+        if self == BackendChoice::Cpu {
+            return Ok((Backend::Parallel, None));
+        }
         #[cfg(feature = "gpu")]
         let probe = gpu::probe();
         #[cfg(not(feature = "gpu"))]
-        let probe: Result<String, GpuError> = Err(GpuError::NotBuilt);
+        let probe: Result<NoInfo, GpuError> = Err(GpuError::NotBuilt);
         match (self, probe) {
-            (BackendChoice::Cpu, _) => Ok((Backend::Parallel, None)),
             (BackendChoice::Gpu, probe) => probe.map(|_| (Backend::Gpu, None)),
-            (BackendChoice::Auto, Ok(_)) => Ok((Backend::Gpu, None)),
-            (BackendChoice::Auto, Err(e)) => Ok((Backend::Parallel, Some(format!("using the CPU solver: {e}")))),
+            #[cfg(feature = "gpu")]
+            (_, Ok(info)) if tension_gpu::is_software(&info) => Ok((
+                Backend::Parallel,
+                Some(format!(
+                    "using the CPU solver: the only GPU adapter is a software one ({})",
+                    tension_gpu::describe(&info)
+                )),
+            )),
+            (_, Ok(_)) => Ok((Backend::Gpu, None)),
+            (_, Err(e)) => Ok((Backend::Parallel, Some(format!("using the CPU solver: {e}")))),
         }
     }
 }
+
+/// Stands in for an adapter's description in a build without the GPU backend.
+#[cfg(not(feature = "gpu"))]
+enum NoInfo {}
 
 /// How successive sweeps are combined.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,11 +1,9 @@
 //! The device side of the GPU path: [`GpuSolver`] (a device, its queue and the compiled
-//! pipelines), finding an adapter, and waiting on wgpu's futures.
+//! pipelines) on the adapter that `tension-gpu`'s policy picks.
 
-use std::future::Future;
-use std::pin::pin;
 use std::sync::Arc;
-use std::task::{Context, Poll, Wake, Waker};
-use std::thread::{self, Thread};
+
+pub(super) use tension_gpu::block_on;
 
 use super::buffers::{GpuSlot, NetBuffers};
 use super::records::MAX_BATCH;
@@ -13,59 +11,14 @@ use super::shaders::{Pipelines, Shared};
 use crate::error::GpuError;
 use crate::solver::Solver;
 
-/// Runs a future to completion on this thread (wgpu's native futures are ready at once or woken by
-/// the thread that polls the device).
-pub(super) fn block_on<F: Future>(future: F) -> F::Output {
-    struct Unpark(Thread);
-    impl Wake for Unpark {
-        fn wake(self: Arc<Self>) {
-            self.0.unpark();
-        }
-    }
-    let waker = Waker::from(Arc::new(Unpark(thread::current())));
-    let mut cx = Context::from_waker(&waker);
-    let mut future = pin!(future);
-    loop {
-        match future.as_mut().poll(&mut cx) {
-            Poll::Ready(v) => return v,
-            Poll::Pending => thread::park(),
-        }
-    }
+/// The adapter of `tension-gpu`'s policy (hardware first, then a software fallback).
+fn find_adapter() -> Result<wgpu::Adapter, GpuError> {
+    tension_gpu::find_adapter().map_err(|e| GpuError::NoAdapter { tried: e.tried })
 }
 
-/// Finds the best adapter there is: one instance over the primary backends (Vulkan, Metal, DX12; GL's
-/// compute is too limited), a hardware adapter first, then a fallback (software) one such as lavapipe.
-/// `WGPU_BACKEND` and wgpu's other variables are honoured.
-pub(super) fn find_adapter() -> Result<wgpu::Adapter, GpuError> {
-    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-    desc.backends = wgpu::Backends::PRIMARY;
-    let instance = wgpu::Instance::new(desc.with_env());
-    let request = |force_fallback_adapter| {
-        block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
-            power_preference: wgpu::PowerPreference::HighPerformance,
-            force_fallback_adapter,
-            compatible_surface: None,
-            apply_limit_buckets: false,
-        }))
-    };
-    match request(false) {
-        Ok(a) => Ok(a),
-        Err(first) => request(true).map_err(|second| {
-            let (first, second) = (first.to_string(), second.to_string());
-            let tried = if first == second {
-                format!("Vulkan, Metal and DX12, hardware and fallback: {first}")
-            } else {
-                format!("Vulkan, Metal and DX12: {first}; fallback adapter: {second}")
-            };
-            GpuError::NoAdapter { tried }
-        }),
-    }
-}
-
-/// The name and backend of the adapter the GPU backend would use, or why there is none.
-pub(crate) fn probe() -> Result<String, GpuError> {
-    let info = find_adapter()?.get_info();
-    Ok(format!("{} ({:?})", info.name, info.backend))
+/// The adapter the GPU backend would use, or why there is none.
+pub(crate) fn probe() -> Result<wgpu::AdapterInfo, GpuError> {
+    Ok(find_adapter()?.get_info())
 }
 
 /// A GPU ready to run force-reflection sweeps: a device, its queue and the compiled shaders.
@@ -106,17 +59,18 @@ impl GpuSolver {
             adapter: info.name.clone(),
             reason: e.to_string(),
         })?;
-        Self::build(device, queue, format!("{} ({:?})", info.name, info.backend))
+        Self::build(device, queue, info)
     }
 
     /// Uses a device the caller already has (an editor's or renderer's), so both share one GPU. It needs
     /// 8 storage buffers per stage (wgpu's default limits) and buffers as large as the net.
     pub fn with_device(device: wgpu::Device, queue: wgpu::Queue) -> Result<Self, GpuError> {
         let info = device.adapter_info();
-        Self::build(device, queue, format!("{} ({:?})", info.name, info.backend))
+        Self::build(device, queue, info)
     }
 
-    fn build(device: wgpu::Device, queue: wgpu::Queue, adapter: String) -> Result<Self, GpuError> {
+    fn build(device: wgpu::Device, queue: wgpu::Queue, info: wgpu::AdapterInfo) -> Result<Self, GpuError> {
+        let adapter = tension_gpu::describe(&info);
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
         let pipelines = Pipelines::new(&device);
         if let Some(e) = block_on(scope.pop()) {
@@ -127,6 +81,7 @@ impl GpuSolver {
                 device,
                 queue,
                 adapter,
+                info,
                 pipelines,
             }),
             sweeps_per_readback: DEFAULT_SWEEPS_PER_READBACK,
@@ -149,6 +104,16 @@ impl GpuSolver {
     /// The adapter's name and backend, e.g. `llvmpipe (LLVM 19.1.7, 256 bits) (Vulkan)`.
     pub fn adapter_name(&self) -> &str {
         &self.shared.adapter
+    }
+
+    /// What wgpu says of the adapter (its [`wgpu::DeviceType`] tells a software one).
+    pub fn adapter_info(&self) -> &wgpu::AdapterInfo {
+        &self.shared.info
+    }
+
+    /// Whether the adapter is a software rasteriser ([`tension_gpu::is_software`]).
+    pub fn is_software(&self) -> bool {
+        tension_gpu::is_software(&self.shared.info)
     }
 
     /// The device the sweeps run on.

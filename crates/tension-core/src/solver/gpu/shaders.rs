@@ -19,6 +19,7 @@ pub(super) struct Shared {
     pub(super) device: wgpu::Device,
     pub(super) queue: wgpu::Queue,
     pub(super) adapter: String,
+    pub(super) info: wgpu::AdapterInfo,
     pub(super) pipelines: Pipelines,
 }
 
