@@ -119,7 +119,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("pipeline_solve_render_encode", |b| {
         b.iter(|| {
             let mut f = face.clone();
-            let report = export_frames(&mut pair, &outputs, None, |sink| {
+            let report = export_frames(&mut pair, &outputs, &|| {}, |sink| {
                 solve_plan(&mut f, &plan, &table, View::Front, FaceStyle::Shaded, sink)
             })
             .unwrap();
@@ -132,7 +132,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("pipeline_solve_render_encode_no_msaa", |b| {
         b.iter(|| {
             let mut f = face.clone();
-            let report = export_frames(&mut pair, &outputs, None, |sink| {
+            let report = export_frames(&mut pair, &outputs, &|| {}, |sink| {
                 solve_plan(&mut f, &plan, &table, View::Front, FaceStyle::Shaded, sink)
             })
             .unwrap();

@@ -117,7 +117,7 @@ impl FramePlan {
 /// Parses FACS notation or an emotion name (`R1+2B+4C`, `surprise`).
 pub fn parse_aus(notation: &str) -> Result<AuSet, AnimateError> {
     AuSet::parse(notation).map_err(|source| AnimateError::Notation {
-        what: format!("--aus `{}`", facs::error::clip(notation)),
+        what: format!("--aus `{}`", facs::clip(notation)),
         source,
     })
 }

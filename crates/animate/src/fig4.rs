@@ -111,7 +111,7 @@ pub fn render_fig4(
     renderers: &mut [FaceRenderer],
     dir: &Path,
     sheet: &Path,
-    progress: Option<&indicatif::ProgressBar>,
+    progress: &(dyn Fn() + Sync),
 ) -> Result<Fig4Output, AnimateError> {
     let mut sets: Vec<&str> = PANELS.iter().map(|p| p.aus).collect();
     sets.sort();

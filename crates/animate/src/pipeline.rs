@@ -112,12 +112,12 @@ struct Rendered {
 /// Runs an export: `produce` solves frames on this thread and sends them into the sink; one
 /// render thread per renderer in `renderers` draws them (round robin: several renderers keep a
 /// software rasteriser's latency from bounding the frame rate); an encode thread puts them back
-/// in order, writes them to `outputs` and advances `progress`. The first error of any stage is
+/// in order, writes them to `outputs` and calls `progress` after each frame. The first error of any stage is
 /// returned.
 pub fn export_frames(
     renderers: &mut [FaceRenderer],
     outputs: &FrameOutputs,
-    progress: Option<&indicatif::ProgressBar>,
+    progress: &(dyn Fn() + Sync),
     produce: impl FnOnce(&mut FrameSink) -> Result<(), AnimateError>,
 ) -> Result<ExportReport, AnimateError> {
     if renderers.is_empty() {
@@ -209,7 +209,7 @@ fn render_stage(
 fn encode_stage(
     outputs: &FrameOutputs,
     rx: Receiver<Rendered>,
-    progress: Option<&indicatif::ProgressBar>,
+    progress: &(dyn Fn() + Sync),
 ) -> Result<(ExportReport, Duration), AnimateError> {
     let mut report = ExportReport::default();
     let mut busy = Duration::ZERO;
@@ -251,9 +251,7 @@ fn encode_stage(
         report.landmarks_px.push(r.landmarks);
         report.status.push((r.job.muscles, r.job.rigid));
         report.frames += 1;
-        if let Some(p) = progress {
-            p.inc(1);
-        }
+        progress();
     }
     Ok((report, busy))
 }

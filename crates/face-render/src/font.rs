@@ -4,8 +4,8 @@
 //! ```
 //! use image::{Rgba, RgbaImage};
 //! let mut img = RgbaImage::new(80, 12);
-//! tension::font::draw_text(&mut img, 1, 1, "R1+2", 1, Rgba([255, 255, 255, 255]));
-//! assert_eq!(tension::font::text_width("R1+2", 1), 4 * 6 - 1);
+//! face_render::draw_text(&mut img, 1, 1, "R1+2", 1, Rgba([255, 255, 255, 255]));
+//! assert_eq!(face_render::text_width("R1+2", 1), 4 * 6 - 1);
 //! ```
 
 use image::{Rgba, RgbaImage};

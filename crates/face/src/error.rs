@@ -252,3 +252,70 @@ pub enum HeadError {
         max: usize,
     },
 }
+
+/// 68 landmarks that cannot be a face on their mesh ([`crate::Landmarks68::check_geometry`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LandmarkError {
+    /// A landmark names a vertex the mesh does not have.
+    #[error("landmark {landmark} is vertex {vertex}, but the mesh has {vertices} vertices")]
+    VertexOutOfRange {
+        /// The landmark (0-67).
+        landmark: usize,
+        /// The vertex it names.
+        vertex: u32,
+        /// How many vertices the mesh has.
+        vertices: usize,
+    },
+    /// The key landmarks all sit on one point (or are not finite).
+    #[error("the eye corners, mouth corners, nose tip, nasion and chin are all one point")]
+    Collapsed,
+    /// Two key landmarks sit on the same point.
+    #[error("landmarks {a} and {b} are the same point (vertex {vertex_a} and {vertex_b})")]
+    SamePoint {
+        /// The first landmark.
+        a: usize,
+        /// The second landmark.
+        b: usize,
+        /// The first one's vertex.
+        vertex_a: u32,
+        /// The second one's vertex.
+        vertex_b: u32,
+    },
+    /// The subject's left and right are swapped, or the head does not face +z.
+    #[error(
+        "the subject's left {what} (landmark {left}, x = {left_x:.3}) is not to the +x side of the right one \
+         (landmark {right}, x = {right_x:.3}): left and right are swapped, or the head does not face +z"
+    )]
+    Swapped {
+        /// Which pair ("outer eye corner", "mouth corner").
+        what: &'static str,
+        /// The subject's left landmark.
+        left: usize,
+        /// The subject's right landmark.
+        right: usize,
+        /// The left one's x, cm.
+        left_x: f32,
+        /// The right one's x, cm.
+        right_x: f32,
+    },
+    /// The nasion is not above the chin.
+    #[error(
+        "the nasion (landmark 27, y = {nasion_y:.3}) is not above the chin (landmark 8, y = {chin_y:.3}): the head is \
+         not +y up"
+    )]
+    UpsideDown {
+        /// The nasion's y, cm.
+        nasion_y: f32,
+        /// The chin's y, cm.
+        chin_y: f32,
+    },
+    /// Another landmark problem met while building the rig, in words.
+    #[error("{0}")]
+    Other(String),
+}
+
+impl From<&str> for LandmarkError {
+    fn from(why: &str) -> Self {
+        LandmarkError::Other(why.to_string())
+    }
+}

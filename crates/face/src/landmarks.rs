@@ -5,6 +5,8 @@ use std::ops::Range;
 
 use glam::Vec3;
 
+use crate::error::LandmarkError;
+
 /// The vertex ids of the 68 landmarks, in iBUG order
 /// (0-16 jaw line, 17-21 right brow, 22-26 left brow, 27-35 nose, 36-41 right eye,
 /// 42-47 left eye, 48-59 outer lips, 60-67 inner lips).
@@ -98,17 +100,18 @@ impl Landmarks68 {
     /// `positions`: every id in range, the eye corners, mouth corners, nose tip, nasion and
     /// chin on distinct points, the subject's left (45, 54) at larger x than the right (36, 48),
     /// and the nasion above the chin (+y up). Returns what is wrong, in words.
-    pub fn check_geometry(&self, positions: &[Vec3]) -> Result<(), String> {
+    pub fn check_geometry(&self, positions: &[Vec3]) -> Result<(), LandmarkError> {
         if let Some((i, &id)) = self
             .0
             .iter()
             .enumerate()
             .find(|(_, id)| **id as usize >= positions.len())
         {
-            return Err(format!(
-                "landmark {i} is vertex {id}, but the mesh has {} vertices",
-                positions.len()
-            ));
+            return Err(LandmarkError::VertexOutOfRange {
+                landmark: i,
+                vertex: id,
+                vertices: positions.len(),
+            });
         }
         let p = |i: usize| positions[self.0[i] as usize];
         let key = [
@@ -127,15 +130,17 @@ impl Landmarks68 {
             .flat_map(|&a| key.iter().map(move |&b| (p(a) - p(b)).length()))
             .fold(0.0f32, f32::max);
         if !(size.is_finite() && size > 0.0) {
-            return Err("the eye corners, mouth corners, nose tip, nasion and chin are all one point".into());
+            return Err(LandmarkError::Collapsed);
         }
         for (k, &a) in key.iter().enumerate() {
             for &b in &key[k + 1..] {
                 if (p(a) - p(b)).length() <= 1e-4 * size {
-                    return Err(format!(
-                        "landmarks {a} and {b} are the same point (vertex {} and {})",
-                        self.0[a], self.0[b]
-                    ));
+                    return Err(LandmarkError::SamePoint {
+                        a,
+                        b,
+                        vertex_a: self.0[a],
+                        vertex_b: self.0[b],
+                    });
                 }
             }
         }
@@ -144,20 +149,20 @@ impl Landmarks68 {
             (Self::MOUTH_LEFT, Self::MOUTH_RIGHT, "mouth corner"),
         ] {
             if p(left).x <= p(right).x {
-                return Err(format!(
-                    "the subject's left {what} (landmark {left}, x = {:.3}) is not to the +x side of the right one \
-                     (landmark {right}, x = {:.3}): left and right are swapped, or the head does not face +z",
-                    p(left).x,
-                    p(right).x
-                ));
+                return Err(LandmarkError::Swapped {
+                    what,
+                    left,
+                    right,
+                    left_x: p(left).x,
+                    right_x: p(right).x,
+                });
             }
         }
         if p(Self::NASION).y <= p(Self::CHIN).y {
-            return Err(format!(
-                "the nasion (landmark 27, y = {:.3}) is not above the chin (landmark 8, y = {:.3}): the head is not +y up",
-                p(Self::NASION).y,
-                p(Self::CHIN).y
-            ));
+            return Err(LandmarkError::UpsideDown {
+                nasion_y: p(Self::NASION).y,
+                chin_y: p(Self::CHIN).y,
+            });
         }
         Ok(())
     }

@@ -11,13 +11,13 @@
 pub mod error;
 pub mod export;
 pub mod fidelity;
-pub mod head;
+mod head;
 pub mod import;
-pub mod landmarks;
-pub mod mesh;
+mod landmarks;
+mod mesh;
 pub mod rig;
 
-pub use error::{ExportError, HeadError, ImportError, Place};
+pub use error::{ExportError, HeadError, ImportError, LandmarkError, Place};
 pub use export::{save_obj, write_obj};
 pub use head::{
     EyeLids, EyeRegion, Eyeball, GeneratedHead, HeadParams, JawHinge, LipContours, MAX_RESOLUTION, MIN_RESOLUTION,

@@ -276,10 +276,10 @@ fn landmarks_on_one_vertex_or_with_sides_swapped_are_refused_with_the_reason() {
         let imported = load_head(&obj, Some(&lm)).unwrap();
         let landmarks = imported.landmarks.unwrap();
         let why = landmarks.check_geometry(&imported.mesh.positions).unwrap_err();
-        assert!(why.contains(says), "{name}: {why}");
+        assert!(why.to_string().contains(says), "{name}: {why}");
         let err = rig(&imported.mesh, &landmarks).unwrap_err();
         assert!(
-            matches!(&err, RigError::Landmarks(w) if w.contains(says)),
+            matches!(&err, RigError::Landmarks(w) if w.to_string().contains(says)),
             "{name}: {err:?}"
         );
     }

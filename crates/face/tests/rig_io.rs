@@ -105,7 +105,7 @@ fn bad_notation_is_an_error_and_the_face_stays_as_it_was() {
     let mut f = small_face();
     let before = f.skin_positions();
     match f.pose("1+3+12") {
-        Err(RigError::Facs(msg)) => assert!(msg.contains('3'), "{msg}"),
+        Err(RigError::Facs(e)) => assert!(e.to_string().contains('3'), "{e}"),
         other => panic!("expected a FACS error, got {other:?}"),
     }
     assert_eq!(f.skin_positions(), before);

@@ -277,7 +277,8 @@ pub enum TimelineError {
 /// A timeline file ([`crate::load_timeline`]) that could not be read or parsed.
 #[derive(Debug, Error)]
 pub enum LoadError {
-    /// The file could not be opened or read.
+    /// The file could not be read: missing, not a regular file (a folder, device or pipe is never
+    /// read), larger than [`crate::MAX_TIMELINE_FILE_BYTES`], or not UTF-8 text.
     #[error("{}: cannot read", path.display())]
     Io {
         /// The file.
@@ -285,30 +286,6 @@ pub enum LoadError {
         /// The operating system's reason.
         #[source]
         source: std::io::Error,
-    },
-    /// Not a regular file: a folder, device or pipe is never read.
-    #[error("{}: not a regular file (a folder, device or pipe is never read)", path.display())]
-    NotAFile {
-        /// The path.
-        path: PathBuf,
-    },
-    /// Larger than [`crate::MAX_TIMELINE_FILE_BYTES`].
-    #[error("{}: {bytes} bytes or more, over the limit of {limit} bytes", path.display())]
-    TooLarge {
-        /// The file.
-        path: PathBuf,
-        /// Its size (or the bytes read before giving up).
-        bytes: u64,
-        /// The limit.
-        limit: u64,
-    },
-    /// The file is not UTF-8 text.
-    #[error("{}: not UTF-8 text (at byte {at})", path.display())]
-    NotUtf8 {
-        /// The file.
-        path: PathBuf,
-        /// Byte offset of the first invalid byte.
-        at: usize,
     },
     /// An OpenFace CSV that does not parse.
     #[error("{}", path.display())]

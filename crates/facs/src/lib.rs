@@ -21,35 +21,41 @@
 //! assert_eq!(rigid.jaw_open, 0.0);
 //! # Ok::<(), facs::NotationError>(())
 //! ```
-#![warn(missing_docs)]
 
-pub mod arkit;
-pub mod catalogue;
-pub mod emotion;
-pub mod error;
-pub mod intensities;
-pub mod intensity;
+mod arkit;
+mod catalogue;
+mod emotion;
+mod error;
+mod intensities;
+mod intensity;
 mod json;
 mod load;
-pub mod muscle;
-pub mod notation;
-pub mod openface;
-pub mod rigid;
+mod muscle;
+mod notation;
+mod openface;
+mod rigid;
 pub mod rules;
-pub mod status;
-pub mod table;
-pub mod timeline;
+mod status;
+mod table;
+mod timeline;
 
 pub use arkit::{Blendshape, aus_from_blendshapes, blendshapes_from_aus};
 pub use catalogue::{ActionUnit, AuInfo, AuKind, Region, catalogue};
 pub use emotion::{Emotion, emotion_prototype};
 pub use error::{JsonError, LoadError, NotationError, OpenFaceError, StatusError, TimelineError, UnknownName};
+pub use error::{clip, clip_words};
 pub use intensities::AuIntensities;
 pub use intensity::{Intensity, IntensityScale, PerLetter};
 pub use load::{MAX_TIMELINE_FILE_BYTES, load_timeline};
 pub use muscle::{Laterality, Muscle, Side};
-pub use notation::{AuScore, AuSet};
-pub use openface::{OpenFaceFrame, OpenFaceRecording};
+pub use notation::{AuScore, AuSet, MAX_NOTATION_BYTES};
+pub use openface::{MAX_COLUMNS, OPENFACE_INTENSITY_AUS, OPENFACE_PRESENCE_AUS, OpenFaceFrame, OpenFaceRecording};
+pub use rigid::{JAW_DROP_GAPE, LID_CLOSURE, rigid_status};
 pub use status::{Channel, MuscleStatus, PerSide, RigidStatus, muscle_status_csv_header};
 pub use table::{CombineRule, MuscleTable, MuscleWeight, WeightSide};
 pub use timeline::{Ease, Event, Peak, Timeline, Track};
+
+/// The README's examples compile and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -45,7 +45,7 @@ fn fuzz_notation() {
 fn fuzz_timeline_json() {
     let seeds = vec![
         asset("assets/facs/smile_then_cheek.timeline.json"),
-        asset("tests/fixtures/hostile/offset_1e9.timeline.json"),
+        asset("crates/animate/tests/fixtures/hostile/offset_1e9.timeline.json"),
         br#"{"version":1,"tracks":[{"au":12,"side":"left","times":[0,0.5,1],"values":[0,1,0]}]}"#.to_vec(),
     ];
     let scale = IntensityScale::default();
@@ -73,7 +73,7 @@ fn fuzz_timeline_json() {
 fn fuzz_openface_csv() {
     let seeds = vec![
         asset("assets/facs/openface_layout_example.csv"),
-        asset("tests/fixtures/hostile/openface_late.csv"),
+        asset("crates/animate/tests/fixtures/hostile/openface_late.csv"),
         b"frame, face_id, timestamp, confidence, success, AU12_r, AU28_c\n1, 0, 0.0, 0.98, 1, 0.0, 0\n2, 0, 0.033, 0.9, 1, 3.0, 1\n"
             .to_vec(),
     ];

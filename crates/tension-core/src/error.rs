@@ -65,6 +65,16 @@ pub enum NetError {
         /// The offending value.
         value: f32,
     },
+    /// A list that must have one entry per point, muscle or fiber has another length.
+    #[error("{what}: {got} given for {expected}")]
+    LengthMismatch {
+        /// What the list holds (e.g. "activations, one per muscle").
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The length it must have.
+        expected: usize,
+    },
     /// A muscle or rigid-body id the net does not have.
     #[error("{what} {index} does not exist (the net has {count})")]
     UnknownId {

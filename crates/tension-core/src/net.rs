@@ -519,7 +519,7 @@ impl TensionNet {
     pub fn slot_law(&self) -> &[u32] {
         &self.law
     }
-    /// The spring laws; law 0 is [`NULL_LAW`].
+    /// The spring laws; law 0 is the null law (no force, padding slots).
     pub fn laws(&self) -> &[SpringLaw] {
         &self.laws
     }

@@ -484,7 +484,7 @@ fn run(args: &Args) -> Result<()> {
         None => {
             let sheet = sheet.clone().unwrap_or_else(|| out_dir.join("fig4.png"));
             let pb = bar(fig4::PANELS.len(), "fig. 4", args.quiet);
-            let out = fig4::render_fig4(&neutral, &mut renderers, &out_dir, &sheet, Some(&pb))?;
+            let out = fig4::render_fig4(&neutral, &mut renderers, &out_dir, &sheet, &|| pb.inc(1))?;
             pb.finish_and_clear();
             for (p, panel) in out.panels.iter().zip(fig4::PANELS.iter()) {
                 wrote.push(format!("{}  ({})", shown(&outputs, p), fig4::label(panel)));
@@ -506,7 +506,7 @@ fn run(args: &Args) -> Result<()> {
             let pb = bar(plan.len(), "frames", args.quiet);
             let (view, style) = (args.view.0, args.style.0);
             let face = &mut head.face;
-            let report = export_frames(&mut renderers, &outputs_spec, Some(&pb), |sink| {
+            let report = export_frames(&mut renderers, &outputs_spec, &|| pb.inc(1), |sink| {
                 solve_plan(face, plan, &table, view, style, sink)
             })?;
             pb.finish_and_clear();

@@ -298,7 +298,7 @@ impl Face {
 
     /// Poses the face to an AU set given in FACS notation (or an emotion name), from the current state.
     pub fn pose(&mut self, notation: &str) -> Result<Vec<Increment>, RigError> {
-        let aus = AuSet::parse(notation).map_err(|e| RigError::Facs(e.to_string()))?;
+        let aus = AuSet::parse(notation).map_err(RigError::Facs)?;
         let (m, r) = self.status_for(&aus);
         self.apply_status(&m, &r, |_, _| {})
     }

@@ -73,7 +73,7 @@ pub enum RigError {
     Mesh(String),
     /// The landmarks do not fit the mesh.
     #[error("landmarks: {0}")]
-    Landmarks(String),
+    Landmarks(#[from] crate::error::LandmarkError),
     /// A hint (tissue depth, jaw weights, ...) does not fit the mesh, or the mesh lacks what a muscle needs.
     #[error("rig: {0}")]
     Hint(String),
@@ -83,7 +83,7 @@ pub enum RigError {
     /// The solver failed.
     #[error("solver: {0}")]
     Solve(#[from] tension_core::SolveError),
-    /// Bad FACS input.
+    /// Bad FACS notation.
     #[error("FACS: {0}")]
-    Facs(String),
+    Facs(#[from] facs::NotationError),
 }

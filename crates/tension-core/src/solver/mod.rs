@@ -29,7 +29,7 @@ pub enum Backend {
     Reference,
     /// Multithreaded (rayon) sweep over 16-point slices, vectorised where the CPU allows.
     Parallel,
-    /// WGSL compute shaders via wgpu ([`gpu`], feature `gpu`): the same sweep, within a stated
+    /// WGSL compute shaders via wgpu (`GpuSolver`, feature `gpu`): the same sweep, within a stated
     /// tolerance of the reference. Without an adapter (or the feature) a solve is a [`GpuError`].
     Gpu,
 }
@@ -349,10 +349,10 @@ impl Solver {
     /// Checks a full activation vector without applying it: one per muscle, each in [0, 1].
     pub(crate) fn check_activations(&self, activations: &[f32]) -> Result<(), NetError> {
         if activations.len() != self.activations.len() {
-            return Err(NetError::UnknownId {
-                what: "muscle",
-                index: activations.len(),
-                count: self.activations.len(),
+            return Err(NetError::LengthMismatch {
+                what: "activations, one per muscle",
+                got: activations.len(),
+                expected: self.activations.len(),
             });
         }
         for (m, &a) in activations.iter().enumerate() {
@@ -595,10 +595,10 @@ impl Solver {
     /// Overwrites the free points' positions (e.g. to restore a saved frame). Checked for NaN first.
     pub fn set_positions(&mut self, positions: &[Vec3]) -> Result<(), NetError> {
         if positions.len() != self.x.len() {
-            return Err(NetError::PointOutOfRange {
-                what: "positions",
-                index: positions.len() as u32,
-                count: self.x.len(),
+            return Err(NetError::LengthMismatch {
+                what: "positions, one per point",
+                got: positions.len(),
+                expected: self.x.len(),
             });
         }
         if let Some((i, p)) = positions.iter().enumerate().find(|(_, p)| !p.is_finite()) {

@@ -24,7 +24,7 @@ pub(crate) fn probe() -> Result<wgpu::AdapterInfo, GpuError> {
 /// A GPU ready to run force-reflection sweeps: a device, its queue and the compiled shaders.
 ///
 /// Cheap to clone (the device is shared). Hand it to a [`Solver`] with [`Solver::with_gpu`]; a solver
-/// whose backend is [`super::Backend::Gpu`] and that has none finds an adapter itself on its first solve.
+/// whose backend is [`crate::Backend::Gpu`] and that has none finds an adapter itself on its first solve.
 #[derive(Debug, Clone)]
 pub struct GpuSolver {
     pub(super) shared: Arc<Shared>,
@@ -128,7 +128,7 @@ impl GpuSolver {
 }
 
 impl Solver {
-    /// Runs this solver's [`super::Backend::Gpu`] sweeps on `gpu` (e.g. one sharing the editor's
+    /// Runs this solver's [`crate::Backend::Gpu`] sweeps on `gpu` (e.g. one sharing the editor's
     /// device) instead of finding an adapter on the first solve.
     pub fn with_gpu(mut self, gpu: GpuSolver) -> Self {
         self.gpu = GpuSlot {

@@ -1,15 +1,17 @@
 //! The GPU backend: force reflection in WGSL compute shaders (wgpu), the twin of [`super::reference`].
 //!
-//! Each sweep is three dispatches, each the twin of a piece of the CPU path:
-//! `forces.wgsl` (the external forces of the few forced points: fiber pulls from the current positions
-//! plus applied forces, as `Solver::update_external_forces` computes them), `relax.wgsl` (gather and
+//! Each sweep is three dispatches (`shaders/*.wgsl`), each the twin of a piece of the CPU path:
+//! `forces.wgsl` (the external forces of the few forced points from the records of
+//! [`super::forces`], as [`super::forces::sum_external_forces`] sums them), `relax.wgsl` (gather and
 //! advance over the sliced-CSR rows, as [`super::reference::sweep`], with per-workgroup reductions) and
 //! `reduce.wgsl` (the sweep's residual maximum, sum of squares, largest move and first non-finite
-//! point, and the checks of `Solver::solve_for`). The net is uploaded once; positions stay on the GPU in
+//! point, and the stop rules of [`super::schedule`]). Files: `device.rs` ([`GpuSolver`]), `buffers.rs`
+//! (the net's buffers), `batch.rs` (a solve in batches), `records.rs` (the shared records and the
+//! generated WGSL constants), `shaders.rs` (the pipelines). The net is uploaded once; positions stay on the GPU in
 //! three ping-pong buffers (x, prev, out) between sweeps, solves and increments, and only what the CPU
 //! changed (hinge-carried bone points, restored frames, turned floor normals) is uploaded again.
 //!
-//! The Chebyshev schedule is the CPU path's: the CPU plans the weights of a batch of sweeps (8 by
+//! The Chebyshev schedule is the CPU path's own [`super::schedule::Schedule`]: the CPU plans the weights of a batch of sweeps (8 by
 //! default, [`GpuSolver::with_sweeps_per_readback`]) and writes them as one `Params` uniform per sweep.
 //! The GPU records every sweep's reductions and halts the batch at the first sweep after which the
 //! schedule could not have been planned (converged, non-finite, diverging, a restart, a stall); the CPU

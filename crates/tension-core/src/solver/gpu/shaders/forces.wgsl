@@ -1,4 +1,4 @@
-// forces.wgsl: the external force of every forced point, as Solver::update_external_forces computes it
+// forces.wgsl: the external force of every forced point, the twin of solver/forces.rs (sum_external_forces)
 // (muscle::fiber_pull for each of its fibers, in muscle order, then the applied force). One thread a point.
 
 @group(0) @binding(0) var<uniform> params: Params;

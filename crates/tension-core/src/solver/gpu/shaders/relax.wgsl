@@ -1,4 +1,4 @@
-// relax.wgsl: one relaxation sweep of force reflection, the twin of solver/cpu.rs (gather + advance)
+// relax.wgsl: one relaxation sweep of force reflection, the twin of solver/reference.rs (gather + advance)
 // on the same sliced-CSR (SELL-16) rows: every free point gathers its arcs' forces and spring constants,
 // moves by dl = F / K (Chebyshev-weighted, stretch-guarded, projected onto its bone floor) and its
 // workgroup reduces the residuals (max, sum of squares), the largest move and the first non-finite point.
