@@ -65,12 +65,22 @@ pub enum AnimateError {
     #[error("{0}")]
     Output(String),
     /// A file could not be written.
-    #[error("cannot write {path}: {message}")]
+    #[error("cannot write {}", path.display())]
     Write {
         /// The file.
         path: PathBuf,
-        /// Why.
-        message: String,
+        /// Why: the operating system's error, or the encoder's or exporter's.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// An output folder's staging folder could not be created.
+    #[error("cannot write {}: cannot create its staging folder", path.display())]
+    Staging {
+        /// The output folder.
+        path: PathBuf,
+        /// The operating system's reason.
+        #[source]
+        source: std::io::Error,
     },
     /// A worker thread of the frame pipeline panicked (a bug).
     #[error("internal error: the {thread} thread panicked")]

@@ -139,7 +139,7 @@ pub fn render_fig4(
     let poses = poses.into_iter().collect::<Result<Vec<_>, _>>()?;
     std::fs::create_dir_all(dir).map_err(|e| AnimateError::Write {
         path: dir.to_path_buf(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     let outputs = FrameOutputs {
         png_dir: Some(dir.to_path_buf()),
@@ -172,7 +172,7 @@ pub fn render_fig4(
     let img = contact_sheet(&cells, SheetLayout::for_count(cells.len(), cell_width));
     tension_render::save_png_atomic(&img, sheet).map_err(|e| AnimateError::Write {
         path: sheet.to_path_buf(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     let mut json: serde_json::Value =
         serde_json::from_str(&landmarks_json(size.x, size.y, View::Front, &report.landmarks_px)).unwrap_or_default();

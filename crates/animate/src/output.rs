@@ -286,9 +286,9 @@ impl OutputSet {
     pub fn create(&mut self) -> Result<(), AnimateError> {
         self.check_contents()?;
         for d in &self.dirs {
-            std::fs::create_dir_all(&d.staging).map_err(|e| AnimateError::Write {
+            std::fs::create_dir_all(&d.staging).map_err(|source| AnimateError::Staging {
                 path: d.target.clone(),
-                message: format!("cannot create its staging folder: {e}"),
+                source,
             })?;
         }
         self.created = true;
@@ -317,7 +317,7 @@ impl OutputSet {
         for d in &dirs {
             let write = |e: std::io::Error| AnimateError::Write {
                 path: d.target.clone(),
-                message: e.to_string(),
+                source: e.into(),
             };
             let old = d.target.with_file_name(format!(
                 ".{}.animate-old-{}",
@@ -343,7 +343,7 @@ impl OutputSet {
         for f in files.iter().filter(|f| !f.in_dir) {
             std::fs::rename(&f.temp, &f.target).map_err(|e| AnimateError::Write {
                 path: f.target.clone(),
-                message: e.to_string(),
+                source: e.into(),
             })?;
         }
         Ok(())

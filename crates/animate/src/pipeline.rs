@@ -237,7 +237,7 @@ fn encode_stage(
             mesh.positions.clone_from(&r.job.pose.skin);
             face::save_obj(mesh, &path).map_err(|e| AnimateError::Write {
                 path: path.clone(),
-                message: e.to_string(),
+                source: e.into(),
             })?;
             report.written.push(path);
         }
@@ -275,7 +275,7 @@ pub fn encode_png_fast(image: &RgbaImage) -> Result<Vec<u8>, image::ImageError> 
 pub fn save_png_fast(image: &RgbaImage, path: &Path) -> Result<(), AnimateError> {
     let bytes = encode_png_fast(image).map_err(|e| AnimateError::Write {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        source: e.into(),
     })?;
     write_renamed(path, &bytes, false)
 }
@@ -289,7 +289,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), AnimateError> {
 fn write_renamed(path: &Path, bytes: &[u8], sync: bool) -> Result<(), AnimateError> {
     let err = |e: std::io::Error| AnimateError::Write {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        source: e.into(),
     };
     let name = path
         .file_name()
