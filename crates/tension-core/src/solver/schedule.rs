@@ -13,9 +13,9 @@ pub(crate) const IMPROVEMENT: f32 = 0.99;
 /// An accelerated sweep whose residual grows past this multiple of the last one restarts the
 /// schedule with a larger spectral radius.
 pub(crate) const RESTART_GROWTH: f32 = 2.0;
-/// A solve diverges when its residual grows past this multiple of its first sweep's...
+/// A solve diverges when its residual grows past this multiple of its first sweep's residual
+/// while also larger than the mean arc rest length.
 pub(crate) const DIVERGED_GROWTH: f32 = 1.0e4;
-// ... and is larger than the mean arc rest length.
 
 /// The smallest and largest spectral radius an estimate may give.
 const RHO_RANGE: (f32, f32) = (0.5, 0.9995);

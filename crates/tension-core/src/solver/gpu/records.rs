@@ -1,8 +1,8 @@
 //! The plain-data records of the GPU path, `#[repr(C)]` + bytemuck, mirrored by name in
 //! `shaders/records.wgsl` (as are [`crate::SpringLaw`] and [`crate::FloorRecord`] of the CPU path),
 //! and the constants both sides use, written into WGSL by [`wgsl_constants`].
-// The records mirror WGSL member by member; not every member is read on the Rust side.
-#![allow(dead_code)]
+// Without the `gpu` feature only the force records are used (by `solver/forces.rs`).
+#![cfg_attr(not(feature = "gpu"), allow(dead_code))]
 
 use bytemuck::{Pod, Zeroable};
 
