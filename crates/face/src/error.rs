@@ -6,29 +6,9 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
-/// `text` as it may appear in a message: at most 80 characters, longer text cut with its
-/// length noted, so a hostile file's 5 MB field is not echoed whole.
-pub fn clip(text: &str) -> String {
-    const KEEP: usize = 80;
-    if text.chars().count() <= KEEP {
-        return text.to_string();
-    }
-    let head: String = text.chars().take(KEEP - 20).collect();
-    format!("{head}... ({} bytes in all)", text.len())
-}
-
-/// A parser's message as it may appear in an error: every word longer than 80 characters
-/// clipped (see [`clip`]) and the whole at most 600 characters.
-pub fn clip_words(message: &str) -> String {
-    let words: Vec<String> = message.split(' ').map(clip).collect();
-    let joined = words.join(" ");
-    if joined.chars().count() <= 600 {
-        joined
-    } else {
-        let head: String = joined.chars().take(580).collect();
-        format!("{head}... ({} bytes in all)", message.len())
-    }
-}
+// One clipping rule for every message the project prints (facs's), so hostile input is never echoed
+// whole, whichever crate reports it.
+pub use facs::{clip, clip_words};
 
 /// Where in a file a problem was found.
 #[derive(Debug, Clone, PartialEq, Eq)]
