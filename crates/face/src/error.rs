@@ -6,29 +6,9 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
-/// `text` as it may appear in a message: at most 80 characters, longer text cut with its
-/// length noted, so a hostile file's 5 MB field is not echoed whole.
-pub fn clip(text: &str) -> String {
-    const KEEP: usize = 80;
-    if text.chars().count() <= KEEP {
-        return text.to_string();
-    }
-    let head: String = text.chars().take(KEEP - 20).collect();
-    format!("{head}... ({} bytes in all)", text.len())
-}
-
-/// A parser's message as it may appear in an error: every word longer than 80 characters
-/// clipped (see [`clip`]) and the whole at most 600 characters.
-pub fn clip_words(message: &str) -> String {
-    let words: Vec<String> = message.split(' ').map(clip).collect();
-    let joined = words.join(" ");
-    if joined.chars().count() <= 600 {
-        joined
-    } else {
-        let head: String = joined.chars().take(580).collect();
-        format!("{head}... ({} bytes in all)", message.len())
-    }
-}
+// One clipping rule for every message the project prints (facs's), so hostile input is never echoed
+// whole, whichever crate reports it.
+pub use facs::{clip, clip_words};
 
 /// Where in a file a problem was found.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -251,4 +231,71 @@ pub enum HeadError {
         /// The largest supported.
         max: usize,
     },
+}
+
+/// 68 landmarks that cannot be a face on their mesh ([`crate::Landmarks68::check_geometry`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LandmarkError {
+    /// A landmark names a vertex the mesh does not have.
+    #[error("landmark {landmark} is vertex {vertex}, but the mesh has {vertices} vertices")]
+    VertexOutOfRange {
+        /// The landmark (0-67).
+        landmark: usize,
+        /// The vertex it names.
+        vertex: u32,
+        /// How many vertices the mesh has.
+        vertices: usize,
+    },
+    /// The key landmarks all sit on one point (or are not finite).
+    #[error("the eye corners, mouth corners, nose tip, nasion and chin are all one point")]
+    Collapsed,
+    /// Two key landmarks sit on the same point.
+    #[error("landmarks {a} and {b} are the same point (vertex {vertex_a} and {vertex_b})")]
+    SamePoint {
+        /// The first landmark.
+        a: usize,
+        /// The second landmark.
+        b: usize,
+        /// The first one's vertex.
+        vertex_a: u32,
+        /// The second one's vertex.
+        vertex_b: u32,
+    },
+    /// The subject's left and right are swapped, or the head does not face +z.
+    #[error(
+        "the subject's left {what} (landmark {left}, x = {left_x:.3}) is not to the +x side of the right one \
+         (landmark {right}, x = {right_x:.3}): left and right are swapped, or the head does not face +z"
+    )]
+    Swapped {
+        /// Which pair ("outer eye corner", "mouth corner").
+        what: &'static str,
+        /// The subject's left landmark.
+        left: usize,
+        /// The subject's right landmark.
+        right: usize,
+        /// The left one's x, cm.
+        left_x: f32,
+        /// The right one's x, cm.
+        right_x: f32,
+    },
+    /// The nasion is not above the chin.
+    #[error(
+        "the nasion (landmark 27, y = {nasion_y:.3}) is not above the chin (landmark 8, y = {chin_y:.3}): the head is \
+         not +y up"
+    )]
+    UpsideDown {
+        /// The nasion's y, cm.
+        nasion_y: f32,
+        /// The chin's y, cm.
+        chin_y: f32,
+    },
+    /// Another landmark problem met while building the rig, in words.
+    #[error("{0}")]
+    Other(String),
+}
+
+impl From<&str> for LandmarkError {
+    fn from(why: &str) -> Self {
+        LandmarkError::Other(why.to_string())
+    }
 }

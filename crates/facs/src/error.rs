@@ -273,3 +273,36 @@ pub enum TimelineError {
         reason: &'static str,
     },
 }
+
+/// A timeline file ([`crate::load_timeline`]) that could not be read or parsed.
+#[derive(Debug, Error)]
+pub enum LoadError {
+    /// The file could not be read: missing, not a regular file (a folder, device or pipe is never
+    /// read), larger than [`crate::MAX_TIMELINE_FILE_BYTES`], or not UTF-8 text.
+    #[error("{}: cannot read", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        #[source]
+        source: std::io::Error,
+    },
+    /// An OpenFace CSV that does not parse.
+    #[error("{}", path.display())]
+    OpenFace {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong and where.
+        #[source]
+        source: OpenFaceError,
+    },
+    /// A facs JSON timeline that does not parse.
+    #[error("{}", path.display())]
+    Json {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong and where.
+        #[source]
+        source: JsonError,
+    },
+}

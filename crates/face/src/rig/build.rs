@@ -347,14 +347,16 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     let skin_law = b.add_law(cfg.skin)?;
     let bend_law = b.add_law(cfg.bending)?;
     let lid_law = b.add_law(cfg.lid_skin)?;
-    let corner_law = b.add_law(SpringLaw {
-        limit_stretch: cfg.commissure_limit_stretch,
-        ..cfg.skin
-    })?;
-    let corner_bend_law = b.add_law(SpringLaw {
-        limit_stretch: cfg.commissure_limit_stretch,
-        ..cfg.bending
-    })?;
+    let corner_law = b.add_law(SpringLaw::new(
+        cfg.skin.stiffness,
+        cfg.commissure_limit_stretch,
+        cfg.skin.compression,
+    ))?;
+    let corner_bend_law = b.add_law(SpringLaw::new(
+        cfg.bending.stiffness,
+        cfg.commissure_limit_stretch,
+        cfg.bending.compression,
+    ))?;
     // The mouth corners: skin within reach of the segment from the outer to the inner corner.
     let corner_reach = cfg.commissure_reach_cm * scale;
     let commissure: Vec<bool> = pos
