@@ -289,13 +289,4 @@ pub enum LandmarkError {
         /// The chin's y, cm.
         chin_y: f32,
     },
-    /// Another landmark problem met while building the rig, in words.
-    #[error("{0}")]
-    Other(String),
-}
-
-impl From<&str> for LandmarkError {
-    fn from(why: &str) -> Self {
-        LandmarkError::Other(why.to_string())
-    }
 }

@@ -216,10 +216,17 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     let mesh = input.mesh;
     let n = mesh.positions.len();
     let pos = &mesh.positions;
-    let lm = input
-        .landmarks
-        .positions(pos)
-        .ok_or(RigError::Landmarks("a landmark vertex is out of range".into()))?;
+    let lm = input.landmarks.positions(pos).ok_or_else(|| {
+        let (landmark, vertex) = (0..Landmarks68::COUNT)
+            .filter_map(|k| input.landmarks.vertex(k).map(|v| (k, v)))
+            .find(|&(_, v)| v as usize >= n)
+            .unwrap_or((0, 0));
+        RigError::Landmarks(crate::LandmarkError::VertexOutOfRange {
+            landmark,
+            vertex,
+            vertices: n,
+        })
+    })?;
     let scale = estimate::head_scale(&lm);
     let layout_scale = (lm[layout.scale.from] - lm[layout.scale.to]).length() / layout.scale.reference_cm;
     let mut raw_nrm = vec![Vec3::ZERO; n];
