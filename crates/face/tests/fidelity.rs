@@ -131,6 +131,18 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
     )
     .expect("ICT reference shapes");
     let m = Measurer::new(face, Region::first(9409, mesh.positions.len()));
+    // The jaw opens the mouth as the scan does (the chin carried, the upper lip held, the corners
+    // unfolding), without tearing: at the end of the second round 27E reached cosine 0.88 with
+    // 1.9 % of the face's triangles folded (7.3 % before).
+    let jaw = refs.iter().find(|r| r.key == "27").expect("27 in map.json");
+    let got = m.measure(&jaw.aus, Some(&jaw.displacement)).expect("pose 27E");
+    let c = got.cosine.unwrap_or(0.0);
+    assert!(c > 0.8, "27E: cosine to the scan jawOpen {c}");
+    assert!(
+        got.quality.folded_pct < 2.5,
+        "27E folds {} % of the face",
+        got.quality.folded_pct
+    );
     for key in ["12", "20", "27", "45"] {
         let r = refs.iter().find(|r| r.key == key).expect("reference in map.json");
         let got = m.measure(&r.aus, Some(&r.displacement)).expect("pose");
@@ -143,5 +155,61 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
                 assert!(g < 0.1, "45E closes both eyes: gap {g} of neutral");
             }
         }
+    }
+}
+
+/// The default head's displacement, AU by AU, at two resolutions, compared on the coarse head's
+/// vertices (each matched to the nearest vertex of the fine head's neutral skin).
+#[test]
+fn a_head_at_2000_and_at_12000_vertices_takes_the_same_shape() {
+    let layout = MuscleLayout::default_layout().expect("shipped layout");
+    let rig = |resolution: usize| {
+        let head = generate_head(&face::HeadParams::default(), resolution).expect("default head");
+        let face = Face::new(
+            RigInput::generated(&head),
+            &layout,
+            &RigConfig::default(),
+            Face::default_solver_config(),
+        )
+        .expect("rig");
+        Measurer::new(face, Region::all(head.mesh.positions.len()))
+    };
+    let (coarse, fine) = (rig(2000), rig(12_000));
+    let (rest_c, rest_f) = (coarse.rest(), fine.rest());
+    assert!(
+        rest_f.len() > 5 * rest_c.len(),
+        "{} vs {} vertices",
+        rest_c.len(),
+        rest_f.len()
+    );
+    let nearest: Vec<usize> = rest_c
+        .iter()
+        .map(|p| {
+            (0..rest_f.len())
+                .min_by(|&a, &b| {
+                    (rest_f[a] - *p)
+                        .length_squared()
+                        .total_cmp(&(rest_f[b] - *p).length_squared())
+                })
+                .expect("fine head has vertices")
+        })
+        .collect();
+    let all = Region::all(rest_c.len());
+    for aus in ["12E", "4E", "R6E", "27E"] {
+        let set = AuSet::parse(aus).expect("notation");
+        let pose = |m: &Measurer| {
+            let (face, _, converged, _) = m.pose(&set).expect("pose");
+            assert!(converged, "{aus}: not converged");
+            displacement(m.rest(), &face.skin_positions())
+        };
+        let (dc, df) = (pose(&coarse), pose(&fine));
+        let sampled: Vec<Vec3> = nearest.iter().map(|&j| df[j]).collect();
+        let c = cosine(&dc, &sampled, &all);
+        let a = norm(&sampled, &all) / norm(&dc, &all);
+        // Measured at the end of the second round, against 20,000 vertices: the shape agrees from
+        // 1,500 vertices up (cosine 0.92-0.99), the amplitude of the smile does not yet (0.67-1.07 of
+        // the coarse head's), which is issue 9's target; this guards the shape and bounds the spread.
+        assert!(c > 0.9, "{aus}: cosine between the resolutions {c}");
+        assert!((0.7..1.4).contains(&a), "{aus}: amplitude ratio fine / coarse {a}");
     }
 }
