@@ -51,6 +51,10 @@ struct Args {
     /// Override a rig parameter, `NAME=VALUE` (repeatable; names: see `face::rig::RigConfig::PARAMETERS`).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
+    /// Solver tolerance: converged when the largest move is below this fraction of the mean arc
+    /// length (default: the face's, 1e-3).
+    #[arg(long, value_name = "FRACTION")]
+    tolerance: Option<f32>,
     /// Also write each posed head as `<DIR>/<AUs>.obj` (the head's vertex order).
     #[arg(long, value_name = "DIR")]
     obj_dir: Option<PathBuf>,
@@ -75,7 +79,13 @@ fn rig(args: &Args) -> Result<(Face, Vec<glam::Vec3>)> {
         Some(l) => MuscleLayout::load(l).with_context(|| format!("muscle layout {}", l.display()))?,
         None => MuscleLayout::default_layout()?,
     };
-    let solver = Face::default_solver_config();
+    let mut solver = Face::default_solver_config();
+    if let Some(t) = args.tolerance {
+        if !(t.is_finite() && t > 0.0 && t < 1.0) {
+            bail!("--tolerance must be in (0, 1), got {t}");
+        }
+        solver.tolerance = t;
+    }
     let mut config = RigConfig::default();
     for kv in &args.set {
         let (k, v) = kv
