@@ -51,6 +51,9 @@ fn fidelity_refuses_bad_flags_with_one_message() {
         vec!["--aus", "12Q"],
         vec!["--set", "tissue_shear=-1"],
         vec!["--set", "nonsense=1"],
+        vec!["--set", "tissue_min_thickness=1.5"],
+        vec!["--tolerance", "0"],
+        vec!["--tolerance", "NaN"],
     ] {
         let out = Command::new(env!("CARGO_BIN_EXE_fidelity"))
             .args(&args)
