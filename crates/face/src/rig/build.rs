@@ -920,8 +920,9 @@ const FIRST_MARGIN: usize = 2;
 const FLOOR_MIN_WEIGHT: f32 = 0.9;
 /// Attachments lighter than this are dropped (the rest renormalised).
 const ATTACH_MIN: f32 = 0.02;
-/// Laws the tissue arcs and the head arcs share out (log-spaced stiffness bins); with the skin,
-/// bending and lid laws and the null law they stay within the 16 laws the fast sweep keeps in registers.
+/// Laws the tissue arcs and the head arcs share out (log-spaced stiffness bins). With the null law
+/// and the skin, bending, lid and two commissure laws a rig has 18, two more than the 16 the AVX-512
+/// sweep keeps in registers: it takes the gathering loop (same result, slower per sweep).
 const TISSUE_BINS: usize = 8;
 const HEAD_BINS: usize = 4;
 
