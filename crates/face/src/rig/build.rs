@@ -920,10 +920,10 @@ const FIRST_MARGIN: usize = 2;
 const FLOOR_MIN_WEIGHT: f32 = 0.9;
 /// Attachments lighter than this are dropped (the rest renormalised).
 const ATTACH_MIN: f32 = 0.02;
-/// Laws the tissue arcs and the head arcs share out (log-spaced stiffness bins); with the null law
-/// and the skin, bending, lid and two commissure laws they stay within the 16 laws the AVX-512 sweep
-/// keeps in registers (at 18 it gathers them from memory, 1.3-2x slower per sweep on the ICT head).
-const TISSUE_BINS: usize = 6;
+/// Laws the tissue arcs and the head arcs share out (log-spaced stiffness bins). With the null law
+/// and the skin, bending, lid and two commissure laws a rig has 18, two more than the 16 the AVX-512
+/// sweep keeps in registers: it takes the gathering loop (same result, slower per sweep).
+const TISSUE_BINS: usize = 8;
 const HEAD_BINS: usize = 4;
 
 /// A margin vertex before its body exists.
