@@ -119,17 +119,19 @@ impl std::fmt::Display for UnknownName {
 
 impl std::error::Error for UnknownName {}
 
+/// The choice among `all` whose `name` is `s`.
+fn parse_named<T: Copy>(s: &str, all: &[T], name: fn(T) -> &'static str) -> Result<T, UnknownName> {
+    all.iter().copied().find(|&v| name(v) == s).ok_or_else(|| UnknownName {
+        name: s.to_string(),
+        expected: all.iter().map(|&v| name(v)).collect(),
+    })
+}
+
 impl std::str::FromStr for View {
     type Err = UnknownName;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        View::ALL
-            .into_iter()
-            .find(|v| v.name() == s)
-            .ok_or_else(|| UnknownName {
-                name: s.to_string(),
-                expected: View::ALL.map(View::name).to_vec(),
-            })
+        parse_named(s, &View::ALL, View::name)
     }
 }
 
@@ -137,13 +139,7 @@ impl std::str::FromStr for FaceStyle {
     type Err = UnknownName;
 
     fn from_str(s: &str) -> Result<Self, Self::Err> {
-        FaceStyle::ALL
-            .into_iter()
-            .find(|v| v.name() == s)
-            .ok_or_else(|| UnknownName {
-                name: s.to_string(),
-                expected: FaceStyle::ALL.map(FaceStyle::name).to_vec(),
-            })
+        parse_named(s, &FaceStyle::ALL, FaceStyle::name)
     }
 }
 
