@@ -91,7 +91,7 @@ pub(crate) const NULL_LAW: SpringLaw = SpringLaw {
     stiffness: 0.0,
     limit_stretch: 1.0e30,
     compression: 1.0,
-    _pad: 0.0,
+    shape: 0.0,
 };
 
 impl NetBuilder {
@@ -417,6 +417,25 @@ impl NetBuilder {
         } else {
             (self.arcs.iter().map(|a| a.3 as f64).sum::<f64>() / self.arcs.len() as f64) as f32
         };
+        // The shape arcs' rest offsets, summed per point in row order: sum_j s (X_i - X_j).
+        let preload = if self.laws.iter().any(|l| l.shape > 0.0) {
+            rows.iter()
+                .enumerate()
+                .map(|(i, row)| {
+                    let xi = self.positions[i];
+                    let mut f = Vec3::ZERO;
+                    for &(j, _, l) in row {
+                        let s = self.laws[l as usize].shape;
+                        if s > 0.0 {
+                            f += (xi - self.positions[j as usize]) * s;
+                        }
+                    }
+                    [f.x, f.y, f.z, 0.0]
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         let mut fiber_taper = Vec::new();
         for (m, _) in &self.muscles {
             fiber_taper.push(
@@ -446,6 +465,7 @@ impl NetBuilder {
             fiber_taper,
             mean_rest_len,
             arc_count: self.arcs.len(),
+            preload,
         })
     }
 }
@@ -468,6 +488,8 @@ pub struct TensionNet {
     pub(crate) fiber_taper: Vec<Vec<f32>>,
     pub(crate) mean_rest_len: f32,
     pub(crate) arc_count: usize,
+    /// Per point, the shape arcs' rest force `sum_j s (X_i - X_j)` (empty when no law has a shape stiffness).
+    pub(crate) preload: Vec<[f32; 4]>,
 }
 
 impl TensionNet {
@@ -547,6 +569,13 @@ impl TensionNet {
                 .map(move |r| (i as u32, r.0))
         })
     }
+    /// The constant force of each point's shape arcs, `sum_j s (X_i - X_j)` over its arcs with a
+    /// shape stiffness `s` ([`SpringLaw::with_shape`]): it balances their pull `s (x_j - x_i)` at
+    /// rest, so the pair acts on displacements only. Empty when no law has a shape stiffness. The
+    /// solvers add it to the external force of every point.
+    pub fn preload(&self) -> &[[f32; 4]] {
+        &self.preload
+    }
     /// Bytes held by this net's arrays (topology, rest state, constraints).
     pub fn memory_bytes(&self) -> usize {
         use std::mem::size_of;
@@ -558,6 +587,7 @@ impl TensionNet {
             + self.rest_len.len() * 4
             + self.law.len() * 4
             + self.floors.len() * size_of::<FloorRecord>()
+            + self.preload.len() * 16
             + self.body_of_point.len() * 4
             + self.bodies.iter().map(|b| b.points.len() * 4).sum::<usize>()
             + self

@@ -19,6 +19,17 @@ use bytemuck::{Pod, Zeroable};
 ///
 /// Strains at or beyond the limit are evaluated at `e_max (1 - 1e-4)`: the tension is then huge but
 /// finite, and the solver's stretch guard keeps arcs below the limit in the first place.
+///
+/// A law may also carry a **shape stiffness** `s` ([`SpringLaw::with_shape`]): each arc of it then
+/// also pulls its ends' *displacements from rest* together, with force `s ((x_j - x_i) - (X_j - X_i))`
+/// on end `i` (`X` the rest positions). Summed over a sheet's arcs this is the membrane energy of the
+/// displacement field (`s/2 sum |u_j - u_i|^2`, the Dirichlet energy of `u` on the mesh): a sheet under
+/// resting tension, which resists displacement that changes across the surface, in its plane and out
+/// of it. Plain arcs resist a neighbour's move out of the sheet only to second order, so a sheet of
+/// them crumples at the scale of its edges; a shape stiffness makes it fold smoothly. Because the
+/// rest offsets are summed once per point ([`crate::TensionNet::preload`]), the term costs one
+/// multiply-add per arc and adds `s` to the arc's spring constant, a constant one, so it never slows
+/// the relaxation down.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
 pub struct SpringLaw {
@@ -28,8 +39,9 @@ pub struct SpringLaw {
     pub limit_stretch: f32,
     /// Factor in (0, 1] applied to the stiffness in compression.
     pub compression: f32,
-    /// Padding so the record is 16 bytes in both Rust and WGSL.
-    pub(crate) _pad: f32,
+    /// Shape stiffness `s` >= 0, force units per cm: the linear coupling of the ends' displacements
+    /// from rest (0 for a plain arc). Keeps the record 16 bytes in both Rust and WGSL.
+    pub shape: f32,
 }
 
 /// Tension and tangent stiffness of an arc at one length.
@@ -51,15 +63,28 @@ impl SpringLaw {
             stiffness,
             limit_stretch,
             compression,
-            _pad: 0.0,
+            shape: 0.0,
         }
     }
 
-    /// Checks the parameters: finite, stiffness >= 0, limit stretch > 1, compression in (0, 1].
+    /// The same law with shape stiffness `shape` (force units per cm): see the type's documentation.
+    pub fn with_shape(self, shape: f32) -> Self {
+        Self { shape, ..self }
+    }
+
+    /// Checks the parameters: finite, stiffness >= 0, limit stretch > 1, compression in (0, 1],
+    /// shape stiffness >= 0.
     pub fn validate(&self, index: usize) -> Result<(), NetError> {
         let bad = |why| Err(NetError::InvalidSpringLaw { index, why });
-        if !(self.stiffness.is_finite() && self.limit_stretch.is_finite() && self.compression.is_finite()) {
+        if !(self.stiffness.is_finite()
+            && self.limit_stretch.is_finite()
+            && self.compression.is_finite()
+            && self.shape.is_finite())
+        {
             return bad("parameters must be finite");
+        }
+        if self.shape < 0.0 {
+            return bad("shape stiffness must not be negative");
         }
         if self.stiffness < 0.0 {
             return bad("stiffness must not be negative");
@@ -143,6 +168,14 @@ mod tests {
         assert!(SpringLaw::new(f32::NAN, 1.5, 0.5).validate(0).is_err());
         assert!(SpringLaw::new(-1.0, 1.5, 0.5).validate(0).is_err());
         assert!(SpringLaw::new(1.0, 1.5, 0.0).validate(0).is_err());
+        assert!(SpringLaw::new(1.0, 1.5, 0.5).with_shape(-0.1).validate(0).is_err());
+        assert!(
+            SpringLaw::new(1.0, 1.5, 0.5)
+                .with_shape(f32::INFINITY)
+                .validate(0)
+                .is_err()
+        );
         assert!(SpringLaw::new(1.0, 1.5, 0.5).validate(0).is_ok());
+        assert!(SpringLaw::new(1.0, 1.5, 0.5).with_shape(0.2).validate(0).is_ok());
     }
 }

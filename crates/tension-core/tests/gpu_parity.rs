@@ -67,6 +67,10 @@ fn random_case(rng: &mut Rng) -> Case {
     loop {
         let mut spec = SheetSpec::new(5 + rng.below(30), 5 + rng.below(30));
         spec.pre_stretch = rng.range(1.0, 1.25);
+        // Half the sheets with a shape stiffness on the skin (the preload and its pull on the GPU).
+        if rng.below(2) == 0 {
+            spec.skin = spec.skin.with_shape(rng.range(0.05, 0.6));
+        }
         let sheet = sheet(&spec).unwrap();
         if sheet.net.point_count().is_multiple_of(16) {
             continue;

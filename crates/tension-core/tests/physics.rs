@@ -624,3 +624,121 @@ fn parallel_backend_matches_the_reference_on_a_net_with_more_than_16_spring_laws
     assert!(r.solve().unwrap().converged && p.solve().unwrap().converged);
     assert!(diff(&r, &p) < 2.0e-3 * l, "at convergence: {}", diff(&r, &p));
 }
+
+/// Strain of a hardening arc with shape stiffness `s` under tension `f` along it: the arc's
+/// `k0 L0 e / (1 - e / e_max)` plus the shape's `s L0 e`, solved by bisection.
+fn shaped_strain(law: &SpringLaw, rest: f32, f: f32) -> f32 {
+    let e_max = law.limit_stretch - 1.0;
+    let g = |e: f32| law.stiffness * rest * e / (1.0 - e / e_max) + law.shape * rest * e - f;
+    let (mut lo, mut hi) = (0.0f32, e_max * 0.999_99);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if g(mid) > 0.0 { hi = mid } else { lo = mid }
+    }
+    0.5 * (lo + hi)
+}
+
+#[test]
+fn a_shape_stiffness_is_at_rest_in_the_rest_state_and_adds_a_linear_spring_on_displacement() {
+    let shaped = SpringLaw::new(2.0, 1.5, 0.2).with_shape(1.5);
+    let mut b = NetBuilder::new();
+    let l = b.add_law(shaped).unwrap();
+    let bone = b.add_point(Vec3::new(0.3, -0.2, 0.1), PointKind::Bone).unwrap();
+    let p = b.add_point(Vec3::new(0.3, 0.8, 0.1), PointKind::Skin).unwrap();
+    b.add_arc(bone, p, l).unwrap();
+    let net = b.build().unwrap();
+    // The preload balances the shape's pull at rest, wherever the net sits.
+    assert_eq!(net.preload()[p as usize], [0.0, 1.5, 0.0, 0.0]);
+    let mut s = Solver::new(net, tight());
+    assert!(
+        s.residual() < 1.0e-7,
+        "the rest state is not at rest: residual {}",
+        s.residual()
+    );
+    // Along the arc, the two springs add.
+    let f = 0.8;
+    s.set_external_force(p, Vec3::new(0.0, f, 0.0)).unwrap();
+    assert!(s.solve().unwrap().converged);
+    let expect = 0.8 + shaped_strain(&shaped, 1.0, f);
+    assert!(
+        (s.position(p).y - expect).abs() < 1.0e-5,
+        "at {}, analytic {expect}",
+        s.position(p).y
+    );
+    // Across it a plain arc has no first-order stiffness and swings round; the shape holds the point
+    // near f / s.
+    let across = |law: SpringLaw| {
+        let mut b = NetBuilder::new();
+        let l = b.add_law(law).unwrap();
+        let bone = b.add_point(Vec3::ZERO, PointKind::Bone).unwrap();
+        let p = b.add_point(Vec3::new(0.0, 1.0, 0.0), PointKind::Skin).unwrap();
+        b.add_arc(bone, p, l).unwrap();
+        let mut s = Solver::new(b.build().unwrap(), tight());
+        s.set_external_force(p, Vec3::new(0.15, 0.0, 0.0)).unwrap();
+        s.solve_for(20_000).unwrap();
+        s.position(p).x
+    };
+    let plain = across(SpringLaw::new(2.0, 1.5, 0.2));
+    let held = across(shaped);
+    assert!(
+        plain > 0.5,
+        "a plain arc swings round under a sideways force: x = {plain}"
+    );
+    assert!(
+        (held - 0.15 / 1.5).abs() < 0.01,
+        "the shaped arc holds at x = {held}, f / s = 0.1"
+    );
+}
+
+/// The roughness of a sheet's skin displacement: the norm of its grid Laplacian over its norm.
+fn sheet_roughness(s: &Solver, sh: &tension_core::synthetic::Sheet) -> f32 {
+    let u = |ix: usize, iy: usize| {
+        let p = sh.skin(ix, iy);
+        s.position(p) - sh.net.rest_positions()[p as usize]
+    };
+    let (mut lap, mut norm) = (0.0f32, 0.0f32);
+    for iy in 1..sh.ny - 1 {
+        for ix in 1..sh.nx - 1 {
+            let l = u(ix - 1, iy) + u(ix + 1, iy) + u(ix, iy - 1) + u(ix, iy + 1) - 4.0 * u(ix, iy);
+            lap += l.length_squared();
+            norm += u(ix, iy).length_squared();
+        }
+    }
+    (lap / norm).sqrt()
+}
+
+#[test]
+fn a_shape_stiffness_spreads_a_pull_out_of_the_sheet_smoothly_instead_of_into_a_spike() {
+    let pull = |shape: f32| {
+        let mut spec = SheetSpec::new(21, 21);
+        spec.muscle = false;
+        spec.skin = spec.skin.with_shape(shape);
+        let sh = sheet(&spec).unwrap();
+        let mut s = Solver::new(sh.net.clone(), tight());
+        s.set_external_force(sh.centre(), Vec3::new(0.0, 0.0, 0.05)).unwrap();
+        let r = s.solve_for(50_000).unwrap();
+        assert!(r.converged, "shape {shape}: {r:?}");
+        let c = sh.centre() as usize;
+        let peak = (s.position(sh.centre()) - sh.net.rest_positions()[c]).z;
+        let ring = (s.position(sh.skin(sh.nx / 2 + 3, sh.ny / 2))
+            - sh.net.rest_positions()[sh.skin(sh.nx / 2 + 3, sh.ny / 2) as usize])
+            .z;
+        (sheet_roughness(&s, &sh), peak, ring)
+    };
+    let (rough_plain, peak_plain, ring_plain) = pull(0.0);
+    let (rough_shaped, peak_shaped, ring_shaped) = pull(0.5);
+    eprintln!(
+        "plain: roughness {rough_plain}, peak {peak_plain}, ring {ring_plain}; shaped: {rough_shaped}, {peak_shaped}, {ring_shaped}"
+    );
+    assert!(peak_shaped > 0.0 && ring_shaped > 0.0, "the pull lifts the sheet");
+    assert!(
+        rough_shaped < 0.7 * rough_plain,
+        "roughness {rough_shaped} with shape stiffness, {rough_plain} without"
+    );
+    assert!(
+        ring_shaped / peak_shaped > ring_plain / peak_plain,
+        "the shaped sheet carries the lift further out: {} vs {}",
+        ring_shaped / peak_shaped,
+        ring_plain / peak_plain
+    );
+}

@@ -71,7 +71,8 @@ pub(crate) fn sum_external_forces(
 }
 
 /// The GPU's layout of the same forces: the fibers grouped by the point they pull (each point's in
-/// muscle order), and one record per forced point with its applied force.
+/// muscle order), and one record per forced point with its applied force plus the net's shape
+/// preload there (the GPU writes a forced point's whole external force; others keep the preload).
 #[cfg_attr(not(feature = "gpu"), allow(dead_code))]
 pub(crate) fn forced_records(
     net: &TensionNet,
@@ -108,6 +109,14 @@ pub(crate) fn forced_records(
                     applied,
                 },
             ),
+        }
+    }
+    if !net.preload.is_empty() {
+        for r in &mut forced {
+            let p = net.preload[r.point as usize];
+            for (a, b) in r.applied.iter_mut().zip(p) {
+                *a += b;
+            }
         }
     }
     (forced, fibers)

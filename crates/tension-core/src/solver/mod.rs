@@ -166,7 +166,7 @@ pub(crate) struct SweepInput<'a> {
     pub x: &'a [[f32; 4]],
     /// Positions one sweep ago (for Chebyshev).
     pub prev: &'a [[f32; 4]],
-    /// External force per point (muscle pulls and applied forces).
+    /// External force per point (muscle pulls and applied forces, on the net's shape preload).
     pub ext: &'a [[f32; 4]],
     /// Bone floor per point, normals turned with their rigid bodies.
     pub floors: &'a [FloorRecord],
@@ -266,7 +266,11 @@ impl Solver {
             prev: x.clone(),
             out: x.clone(),
             x,
-            ext: vec![[0.0; 4]; n],
+            ext: if net.preload.is_empty() {
+                vec![[0.0; 4]; n]
+            } else {
+                net.preload.clone()
+            },
             floors,
             activations,
             hinge_angles,
@@ -461,17 +465,19 @@ impl Solver {
         }
     }
 
-    /// Recomputes the external force of every forced point: fiber pulls plus applied forces.
+    /// Recomputes the external force of every forced point: fiber pulls plus applied forces, on
+    /// the net's shape preload (which every point carries).
     fn update_external_forces(&mut self) {
         for &p in &self.forced {
-            self.ext[p as usize] = [0.0; 4];
+            self.ext[p as usize] = self.net.preload.get(p as usize).copied().unwrap_or([0.0; 4]);
         }
         self.forced.clear();
         let fibers = forces::fiber_records(&self.net, &self.activations);
         forces::sum_external_forces(&fibers, &self.applied, &self.x, &mut self.ext, &mut self.forced);
     }
 
-    /// External force on each point at the current state (fiber pulls plus applied forces).
+    /// External force on each point at the current state (fiber pulls plus applied forces, plus
+    /// the net's [`TensionNet::preload`] where a law has a shape stiffness).
     pub fn external_forces(&mut self) -> &[[f32; 4]] {
         self.update_external_forces();
         &self.ext

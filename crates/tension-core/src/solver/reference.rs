@@ -4,6 +4,8 @@
 //! arcs' spring constants K; it moves by dl = F / K (the paper's dl = df / k). The move is then
 //! accelerated (Chebyshev), guarded so no arc can pass its limit stretch, and projected onto the
 //! point's bone floor. Each point reads only the previous state, so the order of points is irrelevant.
+//! A law's shape stiffness `s` adds `s d` to the force and `s` to K; its rest part, the net's
+//! preload, arrives with the external force.
 
 use super::{SweepInput, SweepStats, project_floor};
 use crate::net::TensionNet;
@@ -27,7 +29,10 @@ pub(super) fn gather(net: &TensionNet, x: &[[f32; 4]], ext: Vec3, i: usize) -> (
             // The arc hands on its tension along its own direction only.
             force += d * (arc.tension / len);
         }
+        // Its shape stiffness pulls the displacements together (the rest part is in the preload).
+        force += d * law.shape;
         k_sum += arc.stiffness;
+        k_sum += law.shape;
         let slack = law.limit_length(rest) - len;
         if slack > 0.0 {
             min_slack = min_slack.min(slack);
@@ -84,8 +89,13 @@ pub(super) fn sweep(net: &TensionNet, input: &SweepInput, out: &mut [[f32; 4]]) 
 
 impl TensionNet {
     /// The force the arcs of `point` exert on it at positions `x` (one `[x, y, z, 0]` record per
-    /// point), as the reference sweep gathers it: each arc's tension along the arc, summed.
+    /// point), as the reference sweep gathers it: each arc's tension along the arc, summed, with
+    /// the shape stiffness's pull on the displacements (its [`TensionNet::preload`] included).
     pub fn arc_force(&self, x: &[[f32; 4]], point: u32) -> Vec3 {
-        gather(self, x, Vec3::ZERO, point as usize).0
+        let preload = self
+            .preload
+            .get(point as usize)
+            .map_or(Vec3::ZERO, |p| Vec3::from_slice(p));
+        gather(self, x, preload, point as usize).0
     }
 }

@@ -21,6 +21,8 @@ pub(super) struct NetBuffers {
     /// Which of `positions` hold x, prev and out now.
     pub(super) roles: [usize; 3],
     pub(super) ext: wgpu::Buffer,
+    /// The net's shape preload, the value of `ext` at points no fiber pulls (None: zero).
+    pub(super) preload: Option<wgpu::Buffer>,
     // Held so the bind groups that name them stay valid.
     pub(super) _rows: wgpu::Buffer,
     pub(super) _slots: wgpu::Buffer,
@@ -137,7 +139,14 @@ impl NetBuffers {
             empty("prev", pos_bytes, pos_usage),
             empty("out", pos_bytes, pos_usage),
         ];
-        let ext = empty("ext", pos_bytes, U::STORAGE | U::COPY_DST);
+        // Every point's external force starts at the net's shape preload (zero without one).
+        let ext = if net.preload.is_empty() {
+            empty("ext", pos_bytes, U::STORAGE | U::COPY_DST)
+        } else {
+            init("ext", bytemuck::cast_slice(&net.preload), U::STORAGE)
+        };
+        let preload =
+            (!net.preload.is_empty()).then(|| init("preload", bytemuck::cast_slice(&net.preload), U::COPY_SRC));
         let rows = init("rows", bytemuck::cast_slice(&rows), U::STORAGE);
         let slots = init("slots", bytemuck::cast_slice(&slots), U::STORAGE);
         let floors = init("floors", bytemuck::cast_slice(&net.floors), U::STORAGE);
@@ -213,6 +222,7 @@ impl NetBuffers {
             positions,
             roles: [0, 1, 2],
             ext,
+            preload,
             _rows: rows,
             _slots: slots,
             floors,
@@ -353,8 +363,11 @@ impl NetBuffers {
             if regroup {
                 self.rebuild_forces_groups();
             }
-            // Points no longer forced must read zero.
-            encoder.clear_buffer(&self.ext, 0, None);
+            // Points no longer forced must read their preload (zero without one).
+            match &self.preload {
+                Some(preload) => encoder.copy_buffer_to_buffer(preload, 0, &self.ext, 0, preload.size()),
+                None => encoder.clear_buffer(&self.ext, 0, None),
+            }
             self.forced_count = forced.len() as u32;
             self.uploaded_forces = forces;
         }

@@ -296,7 +296,7 @@ mod tests {
             layouter,
             "SpringLaw",
             SpringLaw,
-            [stiffness, limit_stretch, compression, _pad]
+            [stiffness, limit_stretch, compression, shape]
         );
         same_layout!(m, layouter, "FloorRecord", FloorRecord, [normal, anchor]);
         same_layout!(m, layouter, "SlotRecord", SlotRecord, [neighbour, law, rest_len]);

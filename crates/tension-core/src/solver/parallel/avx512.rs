@@ -27,6 +27,8 @@ struct LawRegs {
     kc: __m512,
     /// `limit_stretch`
     limit: __m512,
+    /// `shape`
+    shape: __m512,
 }
 
 /// Where one slice's 16 point records are: the solver's arrays, or padded copies for a short last slice.
@@ -117,14 +119,17 @@ pub(super) unsafe fn sweep_task(
     out: &mut [[f32; 4]],
     first_slice: usize,
 ) -> SweepStats {
+    // Without shape stiffness (most nets) the kernel skips its two adds per arc.
+    let shaped = net.laws.iter().any(|l| l.shape != 0.0);
     if net.laws.len() <= SLICE {
-        let mut table = [[0.0f32; SLICE]; 4];
+        let mut table = [[0.0f32; SLICE]; 5];
         for (l, law) in net.laws.iter().enumerate() {
             // The same expressions as `SpringLaw::eval` and `limit_length`, so the same values.
             table[0][l] = law.stiffness;
             table[1][l] = law.limit_stretch - 1.0;
             table[2][l] = law.stiffness * law.compression;
             table[3][l] = law.limit_stretch;
+            table[4][l] = law.shape;
         }
         // SAFETY: each row of the table is 16 floats.
         let laws = unsafe {
@@ -133,10 +138,17 @@ pub(super) unsafe fn sweep_task(
                 e_max: _mm512_loadu_ps(table[1].as_ptr()),
                 kc: _mm512_loadu_ps(table[2].as_ptr()),
                 limit: _mm512_loadu_ps(table[3].as_ptr()),
+                shape: _mm512_loadu_ps(table[4].as_ptr()),
             }
         };
         // SAFETY: as for this function.
-        unsafe { task::<true>(net, input, out, first_slice, &laws) }
+        unsafe {
+            if shaped {
+                task::<true, true>(net, input, out, first_slice, &laws)
+            } else {
+                task::<true, false>(net, input, out, first_slice, &laws)
+            }
+        }
     } else {
         let zero = _mm512_setzero_ps();
         let unused = LawRegs {
@@ -144,18 +156,26 @@ pub(super) unsafe fn sweep_task(
             e_max: zero,
             kc: zero,
             limit: zero,
+            shape: zero,
         };
         // SAFETY: as for this function.
-        unsafe { task::<false>(net, input, out, first_slice, &unused) }
+        unsafe {
+            if shaped {
+                task::<false, true>(net, input, out, first_slice, &unused)
+            } else {
+                task::<false, false>(net, input, out, first_slice, &unused)
+            }
+        }
     }
 }
 
-/// The slices of one task; `LAW_REGS`: the laws are looked up in `laws` rather than gathered.
+/// The slices of one task; `LAW_REGS`: the laws are looked up in `laws` rather than gathered;
+/// `SHAPE`: some law has a shape stiffness.
 ///
 /// # Safety
 /// As [`sweep_task`].
 #[target_feature(enable = "avx512f,avx512vl")]
-unsafe fn task<const LAW_REGS: bool>(
+unsafe fn task<const LAW_REGS: bool, const SHAPE: bool>(
     net: &TensionNet,
     input: &SweepInput,
     out: &mut [[f32; 4]],
@@ -199,7 +219,7 @@ unsafe fn task<const LAW_REGS: bool>(
                 out: chunk.as_mut_ptr(),
             };
             // SAFETY: all six arrays have 16 records from i0 (the slice is full).
-            unsafe { slice::<LAW_REGS>(net, input, g, free, &pts, laws, &mut acc) };
+            unsafe { slice::<LAW_REGS, SHAPE>(net, input, g, free, &pts, laws, &mut acc) };
         } else {
             // The short last slice: run on padded copies (padding lanes are fixed, without arcs).
             let mut x = [[0.0f32; 4]; SLICE];
@@ -225,7 +245,7 @@ unsafe fn task<const LAW_REGS: bool>(
                 out: o.as_mut_ptr(),
             };
             // SAFETY: the padded copies have 16 records each; the slice's slots exist in full.
-            unsafe { slice::<LAW_REGS>(net, input, g, free, &pts, laws, &mut acc) };
+            unsafe { slice::<LAW_REGS, SHAPE>(net, input, g, free, &pts, laws, &mut acc) };
             chunk.copy_from_slice(&o[..lanes]);
         }
     }
@@ -249,7 +269,7 @@ unsafe fn task<const LAW_REGS: bool>(
 /// As [`sweep_task`]; `p` points at 16 records of each kind, `free` marks the free lanes.
 #[target_feature(enable = "avx512f,avx512vl")]
 #[inline]
-unsafe fn slice<const LAW_REGS: bool>(
+unsafe fn slice<const LAW_REGS: bool, const SHAPE: bool>(
     net: &TensionNet,
     input: &SweepInput,
     g: usize,
@@ -297,26 +317,42 @@ unsafe fn slice<const LAW_REGS: bool>(
                     _mm512_i32gather_ps::<4>(off, x0.add(2)),
                 )
             };
-            let (k, e_max, kc, limit) = if LAW_REGS {
+            let (k, e_max, kc, limit, shape) = if LAW_REGS {
                 // Law indices are below the law count (<= 16); the permute reads their low 4 bits only.
                 (
                     _mm512_permutexvar_ps(law, laws.k),
                     _mm512_permutexvar_ps(law, laws.e_max),
                     _mm512_permutexvar_ps(law, laws.kc),
                     _mm512_permutexvar_ps(law, laws.limit),
+                    if SHAPE {
+                        _mm512_permutexvar_ps(law, laws.shape)
+                    } else {
+                        zero
+                    },
                 )
             } else {
                 let lo = _mm512_slli_epi32::<2>(law);
                 let lp = net.laws.as_ptr().cast::<f32>();
                 // SAFETY: every slot's law indexes `net.laws`, records of four floats.
-                let (k, limit, compression) = unsafe {
+                let (k, limit, compression, shape) = unsafe {
                     (
                         _mm512_i32gather_ps::<4>(lo, lp),
                         _mm512_i32gather_ps::<4>(lo, lp.add(1)),
                         _mm512_i32gather_ps::<4>(lo, lp.add(2)),
+                        if SHAPE {
+                            _mm512_i32gather_ps::<4>(lo, lp.add(3))
+                        } else {
+                            zero
+                        },
                     )
                 };
-                (k, _mm512_sub_ps(limit, one), _mm512_mul_ps(k, compression), limit)
+                (
+                    k,
+                    _mm512_sub_ps(limit, one),
+                    _mm512_mul_ps(k, compression),
+                    limit,
+                    shape,
+                )
             };
             let dx = _mm512_sub_ps(jx, xx);
             let dy = _mm512_sub_ps(jy, xy);
@@ -346,17 +382,30 @@ unsafe fn slice<const LAW_REGS: bool>(
                 stiffness,
                 slackens,
                 slack,
+                (
+                    _mm512_mul_ps(dx, shape),
+                    _mm512_mul_ps(dy, shape),
+                    _mm512_mul_ps(dz, shape),
+                    shape,
+                ),
             )
         }};
     }
     // Adds one column's contributions, in column order as the reference does.
     macro_rules! accumulate {
         ($col:expr) => {{
-            let (pulls, wx, wy, wz, real, stiffness, slackens, slack) = $col;
+            let (pulls, wx, wy, wz, real, stiffness, slackens, slack, (sx, sy, sz, shape)) = $col;
             fx = _mm512_mask_add_ps(fx, pulls, fx, wx);
             fy = _mm512_mask_add_ps(fy, pulls, fy, wy);
             fz = _mm512_mask_add_ps(fz, pulls, fz, wz);
             k_sum = _mm512_mask_add_ps(k_sum, real, k_sum, stiffness);
+            if SHAPE {
+                // The shape stiffness's pull and spring constant, after the tension's, as the reference.
+                fx = _mm512_mask_add_ps(fx, real, fx, sx);
+                fy = _mm512_mask_add_ps(fy, real, fy, sy);
+                fz = _mm512_mask_add_ps(fz, real, fz, sz);
+                k_sum = _mm512_mask_add_ps(k_sum, real, k_sum, shape);
+            }
             min_slack = _mm512_mask_min_ps(min_slack, slackens, min_slack, slack);
         }};
     }

@@ -193,7 +193,12 @@ mod tests {
         let n = net.point_count();
         let mut x = Vec::with_capacity(n);
         let mut prev = Vec::with_capacity(n);
-        let mut ext = vec![[0.0; 4]; n];
+        // The solver's external force starts at the shape preload, as here.
+        let mut ext = if net.preload.is_empty() {
+            vec![[0.0; 4]; n]
+        } else {
+            net.preload.clone()
+        };
         for (i, p) in net.rest_positions().iter().enumerate() {
             if net.kinds()[i].is_free() {
                 let q = [
@@ -204,7 +209,9 @@ mod tests {
                 x.push([q[0], q[1], q[2], 0.0]);
                 prev.push([q[0] - 0.1 * amplitude * jitter(i, 3), q[1], q[2], 0.0]);
                 if i % 7 == 0 {
-                    ext[i] = [force * jitter(i, 4), force * jitter(i, 5), force * jitter(i, 6), 0.0];
+                    ext[i][0] += force * jitter(i, 4);
+                    ext[i][1] += force * jitter(i, 5);
+                    ext[i][2] += force * jitter(i, 6);
                 }
             } else {
                 x.push([p.x, p.y, p.z, 0.0]);
@@ -237,7 +244,9 @@ mod tests {
         let mut laws = Vec::new();
         for r in 0..ny {
             let (k, limit, c) = (0.5 + 0.1 * r as f32, 1.3 + 0.05 * r as f32, 0.2 + 0.05 * r as f32);
-            laws.push(b.add_law(SpringLaw::new(k, limit, c)).unwrap());
+            // Every other row with a shape stiffness, so the gathered-law path reads it too.
+            let shape = if r % 2 == 0 { 0.03 * r as f32 } else { 0.0 };
+            laws.push(b.add_law(SpringLaw::new(k, limit, c).with_shape(shape)).unwrap());
         }
         for r in 0..10 {
             laws.push(b.add_law(SpringLaw::new(0.05 + 0.01 * r as f32, 2.0, 0.5)).unwrap());
@@ -276,7 +285,10 @@ mod tests {
     fn nets() -> Vec<TensionNet> {
         let mut spec = SheetSpec::new(37, 29);
         spec.pre_stretch = 1.1;
-        vec![sheet(&spec).unwrap().net, many_laws_net()]
+        let plain = sheet(&spec).unwrap().net;
+        // The same sheet with a shape stiffness on its skin (the register-law path with shape).
+        spec.skin = spec.skin.with_shape(0.4);
+        vec![plain, sheet(&spec).unwrap().net, many_laws_net()]
     }
 
     fn bits(x: &[[f32; 4]]) -> Vec<u32> {
@@ -338,12 +350,18 @@ mod tests {
             let mut got = vec![[0.0; 4]; net.point_count()];
             let r = reference::sweep(&net, &inp, &mut want);
             let p = sweep_on(&net, &inp, &mut got, None, isa);
+            // To rounding: a millionth of an arc, or two units in the last place of the coordinate
+            // (the loop sums the external force last, the reference first).
             let worst = got
                 .iter()
                 .zip(&want)
-                .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
+                .flat_map(|(a, b)| (0..3).map(move |c| (a[c], b[c])))
+                .map(|(a, b)| {
+                    let ulp = f32::EPSILON * a.abs().max(b.abs());
+                    (a - b).abs() / (1.0e-6 * net.mean_rest_len()).max(2.0 * ulp)
+                })
                 .fold(0.0, f32::max);
-            assert!(worst < 1.0e-6 * net.mean_rest_len(), "{isa:?} differs by {worst}");
+            assert!(worst <= 1.0, "{isa:?} differs by {worst} of its rounding tolerance");
             assert!((p.residual_max - r.residual_max).abs() <= 1.0e-4 * r.residual_max);
         }
     }

@@ -78,6 +78,11 @@ unsafe fn gather_slice(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
             acc.fy[l] += dy * w;
             acc.fz[l] += dz * w;
             acc.k[l] += scale * soft * soft;
+            // The shape stiffness's pull, added after the tension's as the reference does.
+            acc.fx[l] += dx * lw.shape;
+            acc.fy[l] += dy * lw.shape;
+            acc.fz[l] += dz * lw.shape;
+            acc.k[l] += lw.shape;
             let slack = r * lw.limit_stretch - len;
             if slack > 0.0 && slack < acc.slack[l] {
                 acc.slack[l] = slack;

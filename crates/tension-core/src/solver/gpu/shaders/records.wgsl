@@ -17,12 +17,12 @@ struct Params {
     _pad: u32,
 }
 
-// A spring law (spring.rs): k0, limit stretch, compression factor.
+// A spring law (spring.rs): k0, limit stretch, compression factor, shape stiffness.
 struct SpringLaw {
     stiffness: f32,
     limit_stretch: f32,
     compression: f32,
-    _pad: f32,
+    shape: f32,
 }
 
 // The bone floor of a point (net.rs); anchor == NO_FLOOR: none.

@@ -84,7 +84,10 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation
                     // The arc hands on its tension along its own direction only.
                     force = force + d * (arc.x / len);
                 }
+                // Its shape stiffness pulls the displacements together (the rest part is in ext).
+                force = force + d * law.shape;
                 k_sum = k_sum + arc.y;
+                k_sum = k_sum + law.shape;
                 let slack = s.rest_len * law.limit_stretch - len;
                 if slack > 0.0 {
                     min_slack = min(min_slack, slack);
