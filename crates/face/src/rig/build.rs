@@ -16,11 +16,15 @@ use tension_core::{Fiber, Hinge, LawId, MuscleKind, NetBuilder, PointKind, Sprin
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigConfig {
     /// Skin arcs along the mesh edges (a triangulated spring sheet's modulus does not depend on its
-    /// edge length).
+    /// edge length). Its shape stiffness is the skin's resting tension: the membrane term that makes
+    /// a sheet resist displacement that varies across it, so it folds smoothly instead of crumpling
+    /// at the scale of its edges (per edge, like the modulus, it gives the same membrane energy at
+    /// any edge length).
     pub skin: SpringLaw,
     /// Bending arcs across each interior edge (between the two opposite vertices).
     pub bending: SpringLaw,
-    /// Eyelid skin: soft and extensible, since the open lid's skin is folded in the crease.
+    /// Eyelid skin: soft and extensible, since the open lid's skin is folded in the crease; with the
+    /// skin's resting tension.
     pub lid_skin: SpringLaw,
     /// Arcs joining a muscle point to its heads; `stiffness` is per cm^2 of insertion at full weight.
     pub muscle_head: SpringLaw,
@@ -58,15 +62,15 @@ pub struct RigConfig {
 impl Default for RigConfig {
     fn default() -> Self {
         Self {
-            skin: SpringLaw::new(0.5, 1.6, 0.35),
+            skin: SpringLaw::new(0.5, 1.6, 0.35).with_shape(0.5),
             bending: SpringLaw::new(0.3, 1.6, 1.0),
-            lid_skin: SpringLaw::new(0.25, 2.5, 0.1),
+            lid_skin: SpringLaw::new(0.25, 2.5, 0.1).with_shape(0.5),
             muscle_head: SpringLaw::new(30.0, 1.5, 0.3),
-            tissue_shear: 0.45,
+            tissue_shear: 0.5,
             tissue_normal: 6.0,
             tissue_limit_stretch: 10.0,
             jaw_tissue_factor: 6.0,
-            force_scale: 8.0,
+            force_scale: 11.5,
             head_falloff: 1.75,
             lid_reach_cm: [1.0, 0.6],
             commissure_limit_stretch: 4.0,
@@ -96,6 +100,8 @@ impl RigConfig {
         "commissure_limit",
         "commissure_reach",
         "tissue_min_thickness",
+        "skin_shape",
+        "lid_shape",
     ];
 
     /// Sets one scalar parameter by name (see [`RigConfig::PARAMETERS`]); the value must be finite
@@ -122,6 +128,8 @@ impl RigConfig {
             "commissure_limit" if value > 1.0 => self.commissure_limit_stretch = value,
             "commissure_reach" => self.commissure_reach_cm = value,
             "tissue_min_thickness" if value < 1.0 => self.tissue_min_thickness = value,
+            "skin_shape" => self.skin.shape = value,
+            "lid_shape" => self.lid_skin.shape = value,
             "skin_limit" | "head_falloff" | "commissure_limit" => {
                 return Err(format!("{name} must be greater than 1, got {value}"));
             }
@@ -354,11 +362,10 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     let skin_law = b.add_law(cfg.skin)?;
     let bend_law = b.add_law(cfg.bending)?;
     let lid_law = b.add_law(cfg.lid_skin)?;
-    let corner_law = b.add_law(SpringLaw::new(
-        cfg.skin.stiffness,
-        cfg.commissure_limit_stretch,
-        cfg.skin.compression,
-    ))?;
+    let corner_law = b.add_law(
+        SpringLaw::new(cfg.skin.stiffness, cfg.commissure_limit_stretch, cfg.skin.compression)
+            .with_shape(cfg.skin.shape),
+    )?;
     let corner_bend_law = b.add_law(SpringLaw::new(
         cfg.bending.stiffness,
         cfg.commissure_limit_stretch,

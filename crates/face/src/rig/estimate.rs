@@ -271,7 +271,7 @@ pub fn estimate_jaw_hinge(lm: &[Vec3; 68]) -> JawHinge {
 }
 
 /// Distance under the jaw line at which the neck skin is bound to the mandible at half weight, cm.
-const NECK_FALLOFF_CM: f32 = 1.6;
+const NECK_FALLOFF_CM: f32 = 1.0;
 
 /// How far the Frankfort horizontal (tragion to orbitale) lies below the outer eye corners, cm.
 const FRANKFORT_BELOW_CANTHI_CM: f32 = 1.5;
