@@ -98,6 +98,14 @@ fn default_head_keeps_flesh_over_bone_and_closes_the_eyes() {
         let got = m.measure(&set, None).expect("pose");
         assert!(got.converged, "{aus}: not converged");
         assert_eq!(got.quality.under_bone, 0, "{aus}: skin under bone");
+        // The skin's resting tension folds it smoothly: at most 0.2 % of the triangles turn over
+        // (0.4 % where the jaw opens: the chin's skin folds under the lower lip).
+        let most = if aus.contains("27") { 0.4 } else { 0.2 };
+        assert!(
+            got.quality.folded_pct <= most,
+            "{aus}: {} % of the triangles folded",
+            got.quality.folded_pct
+        );
         if aus.starts_with('4') && aus.len() == 3 {
             // 43E and 45E close both eyes.
             for g in got.quality.eye_gap_ratio {
@@ -132,14 +140,15 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
     .expect("ICT reference shapes");
     let m = Measurer::new(face, Region::first(9409, mesh.positions.len()));
     // The jaw opens the mouth as the scan does (the chin carried, the upper lip held, the corners
-    // unfolding), without tearing: at the end of the second round 27E reached cosine 0.88 with
-    // 1.9 % of the face's triangles folded (7.3 % before).
+    // unfolding, the neck stretching), without tearing: 27E reached cosine 0.88 with 1.9 % of the
+    // face's triangles folded in the second round (7.3 % before), 0.905 and 0.74 % with the skin's
+    // resting tension and the neck bound to the jaw over 1 cm.
     let jaw = refs.iter().find(|r| r.key == "27").expect("27 in map.json");
     let got = m.measure(&jaw.aus, Some(&jaw.displacement)).expect("pose 27E");
     let c = got.cosine.unwrap_or(0.0);
-    assert!(c > 0.8, "27E: cosine to the scan jawOpen {c}");
+    assert!(c > 0.88, "27E: cosine to the scan jawOpen {c}");
     assert!(
-        got.quality.folded_pct < 2.5,
+        got.quality.folded_pct < 1.0,
         "27E folds {} % of the face",
         got.quality.folded_pct
     );
@@ -150,6 +159,16 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
         assert!(c > 0.6, "AU {key}: cosine to the scan {c}");
         assert!((0.35..2.0).contains(&a), "AU {key}: amplitude ratio {a}");
         assert_eq!(got.quality.under_bone, 0, "AU {key}: skin under bone");
+        if key != "27" {
+            // Smooth, not crumpled: few folds (12E 0.28 %, 20E 0.09 %, 45E 0.19 %).
+            let folded = got.quality.folded_pct;
+            assert!(folded < 0.5, "AU {key}: {folded} % of the face folded");
+        }
+        if key != "45" {
+            // As smooth as the scan shapes (0.016-0.094): 12E 0.038, 20E 0.043, 27E 0.032.
+            let rough = got.quality.roughness;
+            assert!(rough < 0.1, "AU {key}: roughness {rough}");
+        }
         if key == "45" {
             for g in got.quality.eye_gap_ratio {
                 assert!(g < 0.1, "45E closes both eyes: gap {g} of neutral");
