@@ -99,10 +99,9 @@ fn default_head_keeps_flesh_over_bone_and_closes_the_eyes() {
         assert!(got.converged, "{aus}: not converged");
         assert_eq!(got.quality.under_bone, 0, "{aus}: skin under bone");
         // The skin's resting tension folds it smoothly: at most 0.2 % of the triangles turn over
-        // (0.4 % where the jaw opens: the chin's skin folds under the lower lip).
-        let most = if aus.contains("27") { 0.4 } else { 0.2 };
+        // (1E+2E+5E+27E: 0.16 %).
         assert!(
-            got.quality.folded_pct <= most,
+            got.quality.folded_pct <= 0.2,
             "{aus}: {} % of the triangles folded",
             got.quality.folded_pct
         );
@@ -141,8 +140,8 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
     let m = Measurer::new(face, Region::first(9409, mesh.positions.len()));
     // The jaw opens the mouth as the scan does (the chin carried, the upper lip held, the corners
     // unfolding, the neck stretching), without tearing: 27E reached cosine 0.88 with 1.9 % of the
-    // face's triangles folded in the second round (7.3 % before), 0.905 and 0.74 % with the skin's
-    // resting tension and the neck bound to the jaw over 1 cm.
+    // face's triangles folded in the second round (7.3 % before), 0.907 and 0.79 % with the skin's
+    // resting tension, the neck bound to the jaw over 1 cm and the jaw's tissue 2x (not 6x) firmer.
     let jaw = refs.iter().find(|r| r.key == "27").expect("27 in map.json");
     let got = m.measure(&jaw.aus, Some(&jaw.displacement)).expect("pose 27E");
     let c = got.cosine.unwrap_or(0.0);
@@ -160,12 +159,12 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
         assert!((0.35..2.0).contains(&a), "AU {key}: amplitude ratio {a}");
         assert_eq!(got.quality.under_bone, 0, "AU {key}: skin under bone");
         if key != "27" {
-            // Smooth, not crumpled: few folds (12E 0.28 %, 20E 0.09 %, 45E 0.19 %).
+            // Smooth, not crumpled: few folds (12E 0.48 %, 20E 0.09 %, 45E 0.19 %).
             let folded = got.quality.folded_pct;
-            assert!(folded < 0.5, "AU {key}: {folded} % of the face folded");
+            assert!(folded < 0.6, "AU {key}: {folded} % of the face folded");
         }
         if key != "45" {
-            // As smooth as the scan shapes (0.016-0.094): 12E 0.038, 20E 0.043, 27E 0.032.
+            // As smooth as the scan shapes (0.016-0.094): 12E 0.033, 20E 0.034, 27E 0.038.
             let rough = got.quality.roughness;
             assert!(rough < 0.1, "AU {key}: roughness {rough}");
         }

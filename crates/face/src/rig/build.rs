@@ -69,7 +69,7 @@ impl Default for RigConfig {
             tissue_shear: 0.5,
             tissue_normal: 6.0,
             tissue_limit_stretch: 10.0,
-            jaw_tissue_factor: 6.0,
+            jaw_tissue_factor: 2.0,
             force_scale: 11.5,
             head_falloff: 1.75,
             lid_reach_cm: [1.0, 0.6],
