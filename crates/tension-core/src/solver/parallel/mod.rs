@@ -169,7 +169,6 @@ mod tests {
     use crate::solver::reference;
     use crate::spring::SpringLaw;
     use crate::synthetic::{SheetSpec, sheet};
-    use glam::Vec3;
 
     /// A deterministic jitter in [-1, 1).
     fn jitter(i: usize, c: usize) -> f32 {
