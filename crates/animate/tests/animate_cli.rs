@@ -408,3 +408,28 @@ fn the_gpu_solver_backend_agrees_with_the_cpu() {
         );
     }
 }
+
+#[test]
+fn a_run_without_a_desktop_session_prints_no_wayland_noise() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = scratch("headless");
+    let out = Command::new(env!("CARGO_BIN_EXE_animate"))
+        .args([
+            "--aus", "12E", "--frames", "1", "--size", "64x64", "--out", "frames", "-q",
+        ])
+        .env_remove("XDG_RUNTIME_DIR")
+        .env_remove("NODEVICE_SELECT")
+        .env_remove("MESA_VK_DEVICE_SELECT")
+        .current_dir(&dir)
+        .output()
+        .expect("run animate");
+    assert!(out.status.success(), "{}", text(&out));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !stderr.contains("XDG_RUNTIME_DIR"),
+        "a headless run printed the Wayland probe's complaint:\n{stderr}"
+    );
+    assert!(dir.join("frames/frame_0000.png").is_file());
+}

@@ -246,6 +246,7 @@ fn parse_fps(s: &str) -> Result<f64, String> {
 }
 
 fn main() -> ExitCode {
+    animate::quiet_headless_vulkan();
     let args = Args::parse();
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,

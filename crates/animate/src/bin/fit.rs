@@ -51,6 +51,7 @@ struct Args {
 }
 
 fn main() -> ExitCode {
+    animate::quiet_headless_vulkan();
     let args = Args::parse();
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
