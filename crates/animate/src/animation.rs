@@ -123,9 +123,19 @@ pub fn parse_aus(notation: &str) -> Result<AuSet, AnimateError> {
 }
 
 /// Reads a timeline: an OpenFace CSV (by a `.csv` extension or a first line starting `frame`)
-/// or the facs JSON timeline ([`facs::load_timeline`]).
+/// or the facs JSON timeline ([`facs::load_timeline`]); in an OpenFace CSV presence gates
+/// intensity (OpenFace's convention).
 pub fn load_timeline(path: &Path, scale: &IntensityScale) -> Result<Timeline, AnimateError> {
-    facs::load_timeline(path, scale).map_err(AnimateError::Timeline)
+    load_timeline_with(path, scale, facs::Presence::Gates)
+}
+
+/// [`load_timeline`] with the given rule for an OpenFace CSV's presence (`AUxx_c`) columns.
+pub fn load_timeline_with(
+    path: &Path,
+    scale: &IntensityScale,
+    presence: facs::Presence,
+) -> Result<Timeline, AnimateError> {
+    facs::load_timeline_with(path, scale, presence).map_err(AnimateError::Timeline)
 }
 
 /// The default head at `resolution` vertices and its rigged face.

@@ -433,3 +433,40 @@ fn a_run_without_a_desktop_session_prints_no_wayland_noise() {
     );
     assert!(dir.join("frames/frame_0000.png").is_file());
 }
+
+#[test]
+fn openface_presence_gates_intensity_unless_ignore_presence_is_given() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = scratch("presence");
+    // OpenFace scores AU 12 at 3 in every frame but says it is absent in every frame.
+    let mut csv = String::from("frame, face_id, timestamp, confidence, success, AU12_r, AU12_c\n");
+    for k in 0..4 {
+        csv.push_str(&format!("{}, 0, {:.3}, 0.98, 1, 3.00, 0.00\n", k + 1, k as f32 * 0.1));
+    }
+    std::fs::write(dir.join("absent.csv"), csv).unwrap();
+    let smile_peak = |extra: &[&str], name: &str| {
+        let mut args = vec!["--timeline", "absent.csv", "--fps", "10", "--size", "64x64", "--out"];
+        let out_dir = format!("frames_{name}");
+        let csv_name = format!("{name}.csv");
+        args.extend([out_dir.as_str(), "--muscles-csv", csv_name.as_str(), "-q"]);
+        args.extend(extra);
+        let out = animate(&dir, &args);
+        assert!(out.status.success(), "{}", text(&out));
+        let csv = std::fs::read_to_string(dir.join(&csv_name)).unwrap();
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = header.iter().position(|h| *h == "zygomaticus_major_right").unwrap();
+        lines
+            .map(|l| l.split(',').nth(col).unwrap().parse::<f32>().unwrap())
+            .fold(0.0f32, f32::max)
+    };
+    let gated = smile_peak(&[], "gated");
+    let ignored = smile_peak(&["--ignore-presence"], "ignored");
+    assert_eq!(gated, 0.0, "AU12_c = 0 means no smile, whatever AU12_r says");
+    assert!(
+        ignored > 0.2,
+        "--ignore-presence plays AU12_r: zygomaticus at {ignored}"
+    );
+}

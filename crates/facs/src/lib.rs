@@ -46,10 +46,12 @@ pub use error::{JsonError, LoadError, NotationError, OpenFaceError, StatusError,
 pub use error::{clip, clip_words};
 pub use intensities::AuIntensities;
 pub use intensity::{Intensity, IntensityScale, PerLetter};
-pub use load::{MAX_TIMELINE_FILE_BYTES, load_timeline};
+pub use load::{MAX_TIMELINE_FILE_BYTES, load_timeline, load_timeline_with};
 pub use muscle::{Laterality, Muscle, Side};
 pub use notation::{AuScore, AuSet, MAX_NOTATION_BYTES};
-pub use openface::{MAX_COLUMNS, OPENFACE_INTENSITY_AUS, OPENFACE_PRESENCE_AUS, OpenFaceFrame, OpenFaceRecording};
+pub use openface::{
+    MAX_COLUMNS, OPENFACE_INTENSITY_AUS, OPENFACE_PRESENCE_AUS, OpenFaceFrame, OpenFaceRecording, Presence,
+};
 pub use rigid::{JAW_DROP_GAPE, LID_CLOSURE, rigid_status};
 pub use status::{Channel, MuscleStatus, PerSide, RigidStatus, muscle_status_csv_header};
 pub use table::{CombineRule, MuscleTable, MuscleWeight, WeightSide};

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use crate::error::LoadError;
 use crate::intensity::IntensityScale;
-use crate::openface::OpenFaceRecording;
+use crate::openface::{OpenFaceRecording, Presence};
 use crate::timeline::Timeline;
 
 /// Largest timeline file (JSON or OpenFace CSV) [`load_timeline`] reads, bytes: 256 MiB, as for
@@ -25,6 +25,12 @@ pub const MAX_TIMELINE_FILE_BYTES: u64 = crate::json::MAX_FILE_BYTES;
 /// # Ok::<(), facs::LoadError>(())
 /// ```
 pub fn load_timeline(path: &Path, scale: &IntensityScale) -> Result<Timeline, LoadError> {
+    load_timeline_with(path, scale, Presence::Gates)
+}
+
+/// [`load_timeline`] with the given rule for an OpenFace CSV's presence columns (a facs JSON
+/// timeline has none).
+pub fn load_timeline_with(path: &Path, scale: &IntensityScale, presence: Presence) -> Result<Timeline, LoadError> {
     let text = crate::json::read_text(path).map_err(|source| LoadError::Io {
         path: path.to_path_buf(),
         source,
@@ -36,7 +42,7 @@ pub fn load_timeline(path: &Path, scale: &IntensityScale) -> Result<Timeline, Lo
             path: path.to_path_buf(),
             source,
         })?;
-        Ok(rec.to_timeline(scale))
+        Ok(rec.to_timeline_with(scale, presence))
     } else {
         Timeline::from_json_str(&text).map_err(|source| LoadError::Json {
             path: path.to_path_buf(),

@@ -19,9 +19,12 @@
 //!
 //! [`OpenFaceRecording::to_timeline`] makes one [`Track`] per action unit of one face: the
 //! `_r` value through [`IntensityScale::from_openface`], or for presence-only codes (AU 28)
-//! the scale's `unscored` value while present. Frames where tracking failed (`success` 0) are
-//! left out, so the track interpolates across them; frames whose timestamp does not rise are
-//! left out too.
+//! the scale's `unscored` value while present. As OpenFace's own convention has it, presence
+//! gates intensity: where a frame has an `AUxx_c` of 0, that AU is absent in that frame whatever
+//! its `_r` says ([`Presence::Gates`], the default; [`Presence::Ignore`] reads `_r` alone), and
+//! an intensity at or below the scale's `absent_below` (0.01) is absent too. Frames where
+//! tracking failed (`success` 0) are left out, so the track interpolates across them; frames
+//! whose timestamp does not rise are left out too.
 
 use crate::error::clip;
 use std::collections::BTreeMap;
@@ -40,6 +43,17 @@ pub const OPENFACE_INTENSITY_AUS: [u8; 17] = [1, 2, 4, 5, 6, 7, 9, 10, 12, 14, 1
 
 /// The action units OpenFace 2 estimates presence (`_c`) for.
 pub const OPENFACE_PRESENCE_AUS: [u8; 18] = [1, 2, 4, 5, 6, 7, 9, 10, 12, 14, 15, 17, 20, 23, 25, 26, 28, 45];
+
+/// How an OpenFace CSV's presence (`AUxx_c`) columns act on its intensities (`AUxx_r`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Presence {
+    /// OpenFace's convention: an AU whose `_c` is 0 in a frame is absent there, whatever its
+    /// `_r` (a frame without a `_c` value for it keeps the `_r`).
+    #[default]
+    Gates,
+    /// Read the `_r` columns alone (presence still drives presence-only codes such as AU 28).
+    Ignore,
+}
 
 /// One row of an OpenFace CSV.
 #[derive(Clone, Debug, PartialEq)]
@@ -90,12 +104,35 @@ impl OpenFaceFrame {
         }
     }
 
-    /// This frame's intensities in [0, 1] (bilateral: OpenFace has no sides). Presence-only
-    /// codes take the scale's `unscored` value while present.
+    /// This frame's intensities in [0, 1] (bilateral: OpenFace has no sides), presence gating
+    /// intensity ([`Presence::Gates`]). Presence-only codes take the scale's `unscored` value while
+    /// present.
     pub fn to_intensities(&self, scale: &IntensityScale) -> AuIntensities {
+        self.to_intensities_with(scale, Presence::Gates)
+    }
+
+    /// [`OpenFaceFrame::to_intensities`] with the given rule for the presence columns. Values at
+    /// or below the scale's `absent_below` are absent.
+    ///
+    /// ```
+    /// use facs::{ActionUnit, IntensityScale, Laterality, OpenFaceRecording, Presence};
+    /// let csv = "frame, timestamp, AU12_r, AU12_c\n1, 0.0, 3.0, 0\n";
+    /// let rec = OpenFaceRecording::from_csv_str(csv).unwrap();
+    /// let (scale, smile) = (IntensityScale::default(), ActionUnit::new(12).unwrap());
+    /// let f = &rec.frames[0];
+    /// assert_eq!(f.to_intensities(&scale).get(smile, Laterality::Both), 0.0);
+    /// assert!(f.to_intensities_with(&scale, Presence::Ignore).get(smile, Laterality::Both) > 0.4);
+    /// ```
+    pub fn to_intensities_with(&self, scale: &IntensityScale, presence: Presence) -> AuIntensities {
         let mut out = AuIntensities::new();
         for (&au, &r) in &self.intensity {
-            out.raise(au, Laterality::Both, scale.from_openface(r));
+            if presence == Presence::Gates && self.presence.get(&au) == Some(&false) {
+                continue;
+            }
+            let v = scale.from_openface(r);
+            if v > scale.absent_below {
+                out.raise(au, Laterality::Both, v);
+            }
         }
         for (&au, &present) in &self.presence {
             if present && !self.intensity.contains_key(&au) {
@@ -348,16 +385,27 @@ impl OpenFaceRecording {
         self.frames.first().map(|f| f.face_id)
     }
 
-    /// The timeline of the first face in the file (see the module docs).
+    /// The timeline of the first face in the file (see the module docs), presence gating
+    /// intensity.
     pub fn to_timeline(&self, scale: &IntensityScale) -> Timeline {
+        self.to_timeline_with(scale, Presence::Gates)
+    }
+
+    /// [`OpenFaceRecording::to_timeline`] with the given rule for the presence columns.
+    pub fn to_timeline_with(&self, scale: &IntensityScale, presence: Presence) -> Timeline {
         match self.first_face() {
-            Some(face) => self.to_timeline_for_face(face, scale),
+            Some(face) => self.to_timeline_for_face_with(face, scale, presence),
             None => Timeline::new(),
         }
     }
 
-    /// The timeline of one face.
+    /// The timeline of one face, presence gating intensity.
     pub fn to_timeline_for_face(&self, face_id: u32, scale: &IntensityScale) -> Timeline {
+        self.to_timeline_for_face_with(face_id, scale, Presence::Gates)
+    }
+
+    /// The timeline of one face with the given rule for the presence columns.
+    pub fn to_timeline_for_face_with(&self, face_id: u32, scale: &IntensityScale, presence: Presence) -> Timeline {
         let mut frames: Vec<&OpenFaceFrame> = Vec::new();
         for f in self.frames.iter().filter(|f| f.face_id == face_id && f.success) {
             if frames.last().is_none_or(|last| f.timestamp > last.timestamp) {
@@ -371,7 +419,7 @@ impl OpenFaceRecording {
         for au in aus {
             let values: Vec<f32> = frames
                 .iter()
-                .map(|f| f.to_intensities(scale).get(au, Laterality::Both))
+                .map(|f| f.to_intensities_with(scale, presence).get(au, Laterality::Both))
                 .collect();
             if values.iter().all(|&v| v == 0.0) {
                 continue;
@@ -624,5 +672,32 @@ mod tests {
         assert_eq!(tl.sample(0.5, &scale).get(au(12), Laterality::Both), 1.0);
         let other = rec.to_timeline_for_face(0, &scale);
         assert!((other.sample(0.5, &scale).get(au(12), Laterality::Both) - 0.1).abs() < 1e-6);
+    }
+
+    #[test]
+    fn presence_gates_intensity_unless_told_to_ignore_it_and_tiny_values_are_absent() {
+        let csv = "frame, timestamp, AU12_r, AU12_c, AU06_r\n\
+                   1, 0.0, 3.0, 1, 0.001\n\
+                   2, 0.1, 3.0, 0, 2.0\n\
+                   3, 0.2, 3.0, 1, 2.0\n";
+        let rec = OpenFaceRecording::from_csv_str(csv).unwrap();
+        let scale = IntensityScale::default();
+        let v = |f: usize, a: u8, p: Presence| {
+            rec.frames[f]
+                .to_intensities_with(&scale, p)
+                .get(au(a), Laterality::Both)
+        };
+        // Frame 2 says AU 12 is absent: its 3.0 counts for nothing unless presence is ignored.
+        assert!(v(0, 12, Presence::Gates) > 0.4);
+        assert_eq!(v(1, 12, Presence::Gates), 0.0);
+        assert_eq!(v(1, 12, Presence::Ignore), v(0, 12, Presence::Gates));
+        // AU 6 has no presence column here: its intensity stands; 0.001 on 0-5 is absent.
+        assert_eq!(v(0, 6, Presence::Gates), 0.0);
+        assert!(v(1, 6, Presence::Gates) > 0.2);
+        // The timeline follows the same rule: a dip to zero at 0.1 s, none when presence is ignored.
+        let gated = rec.to_timeline(&scale);
+        let ignored = rec.to_timeline_with(&scale, Presence::Ignore);
+        assert_eq!(gated.sample(0.1, &scale).get(au(12), Laterality::Both), 0.0);
+        assert!(ignored.sample(0.1, &scale).get(au(12), Laterality::Both) > 0.4);
     }
 }

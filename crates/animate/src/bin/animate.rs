@@ -15,7 +15,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Parser, ValueEnum};
 use tension_core::BackendChoice;
 
-use animate::animation::{DEFAULT_RESOLUTION, FramePlan, load_timeline, parse_aus, solve_plan};
+use animate::animation::{DEFAULT_RESOLUTION, FramePlan, load_timeline_with, parse_aus, solve_plan};
 use animate::fig4;
 use animate::output::OutputSet;
 use animate::pipeline::{FrameOutputs, export_frames, landmarks_json, write_atomic};
@@ -148,6 +148,10 @@ struct Args {
     /// Play a facs JSON timeline or an OpenFace CSV (by extension or content).
     #[arg(long, value_name = "FILE")]
     timeline: Option<PathBuf>,
+    /// In an OpenFace CSV, read the AUxx_r intensities alone: by default an AU whose AUxx_c
+    /// (presence) is 0 in a frame is absent there, as OpenFace's convention has it.
+    #[arg(long, requires = "timeline")]
+    ignore_presence: bool,
     /// Number of frames: of the --aus ramp (default 24), or at most this many of the timeline.
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=100_000))]
     frames: Option<u32>,
@@ -437,7 +441,12 @@ fn run(args: &Args) -> Result<()> {
             args.fps,
         )),
         (None, Some(path)) => {
-            let tl = load_timeline(path, &scale)?;
+            let presence = if args.ignore_presence {
+                facs::Presence::Ignore
+            } else {
+                facs::Presence::Gates
+            };
+            let tl = load_timeline_with(path, &scale, presence)?;
             let plan = FramePlan::timeline(&tl, &scale, args.fps, args.frames.map(|f| f as usize))
                 .with_context(|| format!("--timeline {}", path.display()))?;
             if plan.is_empty() {
