@@ -64,7 +64,8 @@ impl FramePlan {
         plan
     }
 
-    /// A timeline sampled at `fps` from 0 to its end, at most `max_frames` frames.
+    /// A timeline sampled at `fps` from 0 to its end, at most `max_frames` frames: frame k at
+    /// k / fps, and the last frame at the end itself where the end falls between two frames.
     ///
     /// Without `max_frames` a timeline longer than [`MAX_FRAMES`] frames at `fps` is an
     /// [`AnimateError::FrameLimit`], decided before any frame is sampled; with it, the first
@@ -81,8 +82,16 @@ impl FramePlan {
             )));
         }
         let duration = timeline.duration();
-        // Frames 0, 1/fps, ... up to the end: floor(duration * fps) + 1 (infinite for an end past f64).
-        let whole = (duration * fps).floor() + 1.0;
+        // Frames 0, 1/fps, ... and the end itself: the last frame is the timeline's end, also where
+        // the end falls between two frames (3.2 s at 24 frames/s ends 3.1667, 3.2), so a glTF's last
+        // key is the offset of the last event. That is ceil(duration * fps) + 1 frames, within
+        // rounding (infinite for an end past f64).
+        let steps = duration * fps;
+        let whole = if (steps - steps.round()).abs() <= 1e-9 * steps.max(1.0) {
+            steps.round()
+        } else {
+            steps.ceil()
+        } + 1.0;
         let count = match max_frames {
             Some(m) if !(whole.is_finite() && whole <= m as f64) => m,
             _ if whole.is_finite() && whole <= MAX_FRAMES as f64 => whole as usize,
@@ -106,7 +115,7 @@ impl FramePlan {
         };
         let mut plan = FramePlan::default();
         for k in 0..count {
-            let t = k as f64 / fps;
+            let t = (k as f64 / fps).min(duration);
             plan.times.push(t);
             plan.intensities.push(timeline.sample(t, scale));
         }
@@ -178,4 +187,41 @@ pub fn solve_plan(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn three_point_two_seconds() -> Timeline {
+        Timeline::from_json_str(
+            r#"{"version": 1, "events": [{"au": 12, "peak": "E", "onset": 0.0, "apex_start": 1.0,
+                "apex_end": 2.0, "offset": 3.2}]}"#,
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_timeline_plan_ends_on_the_timelines_end_at_any_rate() {
+        let tl = three_point_two_seconds();
+        let scale = IntensityScale::default();
+        for (fps, frames) in [(24.0, 78), (30.0, 97), (25.0, 81), (7.0, 24)] {
+            let plan = FramePlan::timeline(&tl, &scale, fps, None).unwrap();
+            assert_eq!(plan.len(), frames, "{fps} frames/s");
+            assert_eq!(*plan.times.last().unwrap(), 3.2, "{fps} frames/s ends at the offset");
+            // Uniform steps of 1/fps up to the last, which is no longer than one step.
+            for w in plan.times.windows(2) {
+                assert!(w[1] > w[0] && w[1] - w[0] <= 1.0 / fps + 1e-12);
+            }
+            assert!(
+                plan.intensities.last().unwrap().is_empty()
+                    || plan
+                        .intensities
+                        .last()
+                        .unwrap()
+                        .get(facs::ActionUnit::new(12).unwrap(), facs::Laterality::Both)
+                        == 0.0
+            );
+        }
+    }
 }
