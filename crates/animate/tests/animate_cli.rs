@@ -196,18 +196,27 @@ fn the_gltf_has_a_target_per_au_and_side_and_arkit_names() {
     // Non-zero deltas where expected, and AU12_L moves the subject's left (+x) more than the right.
     let reader = prim.reader(|b| Some(&buffers[b.index()]));
     let base: Vec<[f32; 3]> = reader.read_positions().unwrap().collect();
+    // In metres, glTF's unit: the default head is about 0.29 m tall, not 29.
+    let (lo, hi) = base.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
+        (lo.min(p[1]), hi.max(p[1]))
+    });
+    assert!(
+        (0.2..0.4).contains(&(hi - lo)),
+        "the head is {} m tall in the glTF",
+        hi - lo
+    );
     for (k, (pos, _, _)) in reader.read_morph_targets().enumerate() {
         let d: Vec<[f32; 3]> = pos.unwrap().collect();
         let max = d
             .iter()
             .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
             .fold(0.0f32, f32::max);
-        assert!(max > 1e-3, "target {} does not move", names[k]);
+        assert!(max > 1e-5, "target {} does not move (largest delta {max} m)", names[k]);
         if names[k] == "AU12_L" {
             let side = |s: f32| -> f32 {
                 d.iter()
                     .zip(&base)
-                    .filter(|(_, b)| b[0] * s > 1.0)
+                    .filter(|(_, b)| b[0] * s > 0.01)
                     .map(|(v, _)| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
                     .sum()
             };

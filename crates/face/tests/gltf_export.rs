@@ -191,8 +191,10 @@ fn glb_reads_back_with_targets_animation_colours_and_landmarks() {
     assert_eq!(primitive.indices().unwrap().data_type(), gltf::accessor::DataType::U16);
 
     let reader = primitive.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+    // glTF's unit is the metre: the mesh's centimetres are written x 0.01.
     let read_positions: Vec<Vec3> = reader.read_positions().unwrap().map(Vec3::from).collect();
-    assert_eq!(read_positions, mesh.positions);
+    let metres: Vec<Vec3> = mesh.positions.iter().map(|p| *p * 0.01).collect();
+    assert_eq!(read_positions, metres);
     let read_indices: Vec<u32> = reader.read_indices().unwrap().into_u32().collect();
     assert_eq!(
         read_indices,
@@ -215,7 +217,7 @@ fn glb_reads_back_with_targets_animation_colours_and_landmarks() {
         for (v, delta) in deltas.iter().enumerate() {
             assert_close(
                 *delta,
-                target.positions[v] - mesh.positions[v],
+                (target.positions[v] - mesh.positions[v]) * 0.01,
                 &format!("{} POSITION[{v}]", target.name),
             );
         }
@@ -288,7 +290,14 @@ fn saved_glb_and_gltf_round_trip_through_our_importer() {
         let path = dir.join(name);
         save(&scene, &path).unwrap();
         let head = load_gltf(&path).unwrap();
-        assert_eq!(head.mesh.positions, mesh.positions, "{name}");
+        // Written in metres, read back into centimetres.
+        for (a, b) in head.mesh.positions.iter().zip(&mesh.positions) {
+            assert!(
+                a.distance(*b) <= 1e-6 * b.length().max(1.0),
+                "{name}: position {a} vs {b}"
+            );
+        }
+        assert_eq!(head.mesh.positions.len(), mesh.positions.len(), "{name}");
         assert_eq!(head.mesh.triangles, mesh.triangles, "{name}");
         assert_eq!(head.mesh.uvs, mesh.uvs, "{name}");
         for (a, b) in head.mesh.normals.iter().zip(&mesh.normals) {

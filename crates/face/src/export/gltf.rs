@@ -5,6 +5,9 @@
 //! Layout of the written document:
 //!
 //! - one scene; node 0 holds the skin (mesh 0, named `head`), then one node per extra mesh;
+//! - positions and their morph deltas are in metres, glTF's unit (the meshes given are in this
+//!   crate's centimetres and are scaled by [`METRES_PER_CM`]), so a head is 0.29 m tall in
+//!   Blender or three.js;
 //! - mesh 0 has one triangle primitive with `POSITION`, `NORMAL`, `TEXCOORD_0` (when the mesh
 //!   has uvs, written as stored) and `COLOR_0` (float `VEC3`, when colours are given); its morph
 //!   targets hold `POSITION` deltas (target − base) and `NORMAL` deltas (area-weighted normals of
@@ -33,6 +36,9 @@ use super::obj::save_atomically;
 use crate::error::ExportError;
 use crate::landmarks::Landmarks68;
 use crate::mesh::{Mesh, compute_normals};
+
+/// Metres per centimetre: this crate's unit to glTF's.
+pub const METRES_PER_CM: f32 = 0.01;
 
 /// One blend shape of the skin: where every vertex goes when the shape is fully on.
 #[derive(Debug, Clone, PartialEq)]
@@ -382,7 +388,7 @@ fn build(scene: &GltfScene) -> Result<(Value, Vec<u8>), GltfExportError> {
                 .positions
                 .iter()
                 .zip(&scene.mesh.positions)
-                .map(|(t, b)| *t - *b)
+                .map(|(t, b)| (*t - *b) * METRES_PER_CM)
                 .collect();
             compute_normals(&target.positions, &scene.mesh.triangles, &mut target_normals);
             let normal_deltas: Vec<Vec3> = target_normals.iter().zip(&base_normals).map(|(t, b)| *t - *b).collect();
@@ -457,7 +463,8 @@ fn primitive(bin: &mut Bin, materials: &mut Materials, mesh: &Mesh, colors: Opti
         .map(|(n, fallback)| n.try_normalize().unwrap_or(*fallback))
         .collect();
     let mut attributes = Map::new();
-    attributes.insert("POSITION".into(), json!(bin.vec3(&mesh.positions, Some(ARRAY_BUFFER))));
+    let metres: Vec<Vec3> = mesh.positions.iter().map(|p| *p * METRES_PER_CM).collect();
+    attributes.insert("POSITION".into(), json!(bin.vec3(&metres, Some(ARRAY_BUFFER))));
     attributes.insert("NORMAL".into(), json!(bin.vec3(&normals, Some(ARRAY_BUFFER))));
     if let Some(uvs) = &mesh.uvs {
         let flat: Vec<f32> = uvs.iter().flat_map(|uv| uv.to_array()).collect();

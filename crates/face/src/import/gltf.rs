@@ -21,12 +21,22 @@ use crate::import::landmarks_json::landmarks_from_value;
 use crate::import::limits;
 use crate::mesh::{Mesh, compute_normals};
 
+/// Centimetres per metre: glTF's unit to this crate's.
+pub const CM_PER_METRE: f32 = 100.0;
+
+/// The largest extent (units along any axis) a glTF head may have to be read as metres; a larger
+/// one is read as centimetres.
+pub const CM_FILE_EXTENT: f32 = 5.0;
+
 /// Reads a glTF or GLB file.
 ///
 /// Every primitive of every mesh, in document order, is appended to one [`Mesh`]; vertex ids
 /// are the concatenation of the primitives' vertex arrays (for a one-primitive head: the
-/// accessor's order). Node transforms are *not* applied: a head is expected to be authored in
-/// cm, +y up, +z forward. Triangle lists, strips and fans are accepted; points and lines are
+/// accessor's order). Node transforms are *not* applied: a head is expected to be authored +y
+/// up, +z forward, in metres as glTF's unit is, and is read into this crate's centimetres
+/// (x 100). A file whose mesh spans more than [`CM_FILE_EXTENT`] units is taken to be in
+/// centimetres already (tension's exports before it wrote metres, and tools that ignore the
+/// unit): no head is 5 m across. Triangle lists, strips and fans are accepted; points and lines are
 /// an [`ImportError::Unsupported`] error. Normals are the file's when every primitive has them,
 /// otherwise computed; uvs (set 0) are kept when every primitive has them.
 ///
@@ -182,6 +192,15 @@ pub fn load_gltf(path: &Path) -> Result<ImportedHead, ImportError> {
         return Err(ImportError::NoFaces {
             path: path.to_path_buf(),
         });
+    }
+    let (lo, hi) = positions.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    if (hi - lo).max_element() <= CM_FILE_EXTENT {
+        for p in &mut positions {
+            *p *= CM_PER_METRE;
+        }
     }
     if !all_normals || normals.iter().any(|n| !n.is_finite()) {
         compute_normals(&positions, &triangles, &mut normals);
