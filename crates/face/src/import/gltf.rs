@@ -22,11 +22,11 @@ use crate::import::limits;
 use crate::mesh::{Mesh, compute_normals};
 
 /// Centimetres per metre: glTF's unit to this crate's.
-pub const CM_PER_METRE: f32 = 100.0;
+pub(crate) const CM_PER_METRE: f32 = 100.0;
 
 /// The largest extent (units along any axis) a glTF head may have to be read as metres; a larger
 /// one is read as centimetres.
-pub const CM_FILE_EXTENT: f32 = 5.0;
+pub(crate) const CM_FILE_EXTENT: f32 = 5.0;
 
 /// Reads a glTF or GLB file.
 ///
@@ -34,7 +34,7 @@ pub const CM_FILE_EXTENT: f32 = 5.0;
 /// are the concatenation of the primitives' vertex arrays (for a one-primitive head: the
 /// accessor's order). Node transforms are *not* applied: a head is expected to be authored +y
 /// up, +z forward, in metres as glTF's unit is, and is read into this crate's centimetres
-/// (x 100). A file whose mesh spans more than [`CM_FILE_EXTENT`] units is taken to be in
+/// (x 100). A file whose mesh spans more than 5 units along an axis is taken to be in
 /// centimetres already (tension's exports before it wrote metres, and tools that ignore the
 /// unit): no head is 5 m across. Triangle lists, strips and fans are accepted; points and lines are
 /// an [`ImportError::Unsupported`] error. Normals are the file's when every primitive has them,
