@@ -366,7 +366,9 @@ fn regions_and_colours_mark_the_features() {
     let brightness = |c: [f32; 3]| c.iter().sum::<f32>();
     assert!(
         brightness(color(19)) < 0.6 * brightness(cheek),
-        "brow darker than cheek"
+        "brow darker than cheek: {} vs {}",
+        brightness(color(19)),
+        brightness(cheek)
     );
 }
 

@@ -313,9 +313,10 @@ impl Builder {
         for &v in &mouth_lower[1..mouth_lower.len() - 1] {
             jaw_weights[v as usize] = 1.0;
         }
-        let colors = (0..mesh.vertex_count())
+        let colors: Vec<[f32; 3]> = (0..mesh.vertex_count())
             .map(|v| self.color(mesh.positions[v], &info[v], regions[v]))
             .collect();
+        let colors = filter_to_mesh(colors, &mesh.triangles);
         let tissue_depth_cm = tissue_depths(&mesh.positions, &regions, &lm);
         let rings = ((resolution as f32).sqrt() / 4.0).clamp(12.0, 64.0) as usize;
         let iris = [0.28, 0.38, 0.48];
@@ -643,7 +644,7 @@ impl Builder {
         let hair = Vec3::new(0.13, 0.09, 0.06);
         let red = (s.upper_vermilion.max(s.lower_vermilion)) * i.front;
         let mut c = skin.lerp(lip, red);
-        c = c.lerp(brow, 0.85 * s.brow * i.front);
+        c = c.lerp(brow, 0.97 * s.brow * i.front);
         c = c.lerp(skin * 0.25, 0.8 * s.nostril * i.front);
         if matches!(region, Region::UpperLid | Region::LowerLid) {
             c *= 0.96;
@@ -679,4 +680,43 @@ impl Builder {
         }
         -5.0
     }
+}
+
+/// Per-vertex colours filtered to the mesh's own resolution: the colour functions have edges
+/// (the hairline, the brows) sharper than a vertex spacing, which the rasteriser's interpolation
+/// turns into stair steps along the mesh's rows. Two passes of averaging each vertex with its
+/// neighbours (half and half) spread every edge over about two rings, whatever the resolution:
+/// a finer head keeps a sharper edge (the brows are drawn dark enough to stay dark at 8k).
+fn filter_to_mesh(colors: Vec<[f32; 3]>, triangles: &[[u32; 3]]) -> Vec<[f32; 3]> {
+    let n = colors.len();
+    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for t in triangles {
+        for k in 0..3 {
+            let (a, b) = (t[k] as usize, t[(k + 1) % 3]);
+            if a < n && (b as usize) < n && !neighbours[a].contains(&b) {
+                neighbours[a].push(b);
+                neighbours[b as usize].push(a as u32);
+            }
+        }
+    }
+    let mut c = colors;
+    for _ in 0..2 {
+        c = (0..n)
+            .map(|i| {
+                let nb = &neighbours[i];
+                if nb.is_empty() {
+                    return c[i];
+                }
+                let mut mean = [0.0f32; 3];
+                for &j in nb {
+                    for (m, v) in mean.iter_mut().zip(c[j as usize]) {
+                        *m += v;
+                    }
+                }
+                let k = 1.0 / nb.len() as f32;
+                [0, 1, 2].map(|ch| 0.5 * c[i][ch] + 0.5 * mean[ch] * k)
+            })
+            .collect();
+    }
+    c
 }
