@@ -77,8 +77,9 @@ fn folds_cosine_and_amplitude_follow_their_definitions() {
     assert!(norm(&d, &half) < norm(&d, &region));
 }
 
-fn default_measurer() -> Measurer {
-    let head = generate_head(&face::HeadParams::default(), 5000).expect("default head");
+/// The default head at `resolution` vertices, rigged with the shipped layout, measured everywhere.
+fn default_measurer_at(resolution: usize) -> Measurer {
+    let head = generate_head(&face::HeadParams::default(), resolution).expect("default head");
     let layout = MuscleLayout::default_layout().expect("shipped layout");
     let face = Face::new(
         RigInput::generated(&head),
@@ -88,6 +89,10 @@ fn default_measurer() -> Measurer {
     )
     .expect("rig");
     Measurer::new(face, Region::all(head.mesh.positions.len()))
+}
+
+fn default_measurer() -> Measurer {
+    default_measurer_at(5000)
 }
 
 #[test]
@@ -180,19 +185,7 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
 /// vertices (each matched to the nearest vertex of the fine head's neutral skin).
 #[test]
 fn a_head_at_2000_and_at_12000_vertices_takes_the_same_shape() {
-    let layout = MuscleLayout::default_layout().expect("shipped layout");
-    let rig = |resolution: usize| {
-        let head = generate_head(&face::HeadParams::default(), resolution).expect("default head");
-        let face = Face::new(
-            RigInput::generated(&head),
-            &layout,
-            &RigConfig::default(),
-            Face::default_solver_config(),
-        )
-        .expect("rig");
-        Measurer::new(face, Region::all(head.mesh.positions.len()))
-    };
-    let (coarse, fine) = (rig(2000), rig(12_000));
+    let (coarse, fine) = (default_measurer_at(2000), default_measurer_at(12_000));
     let (rest_c, rest_f) = (coarse.rest(), fine.rest());
     assert!(
         rest_f.len() > 5 * rest_c.len(),
