@@ -152,6 +152,13 @@ fn check_6_cheek_up_eye_narrower(f: Face) {
     let s = p.scale();
     let cheek = p.region(p.lm0[41] - Vec3::Y * 1.6 * s, 0.8 * s);
     assert!(cheek.y > 0.04, "cheek rises: {cheek}");
+    // The cheek raiser is the ring's lower-lateral sector: the brow above stays where it was (the
+    // scans' cheekSquint moves it 0.02 cm against the cheek's 0.3).
+    let brow = p.region(p.lm0[19] + Vec3::Y * 0.3 * s, 0.6 * s);
+    assert!(
+        brow.y.abs() < 0.25 * cheek.y,
+        "brow stays while the cheek rises: {brow} vs {cheek}"
+    );
     let (f0, f1) = (Posed::fissure(&p.lm0, true), Posed::fissure(&p.lm, true));
     assert!(f1 < f0 - 0.02, "eye narrower: {f0} -> {f1}");
 }

@@ -63,6 +63,20 @@ fn bad_layouts_are_typed_errors_that_say_where() {
     assert!(
         matches!(MuscleLayout::from_json_str(&l.to_json_string(), "m.json"), Err(LayoutError::Invalid { entry, .. }) if entry == zyg)
     );
+    // A part of a ring that runs backwards.
+    let mut l = MuscleLayout::default_layout().expect("layout");
+    let orb = l
+        .muscles
+        .iter()
+        .position(|m| m.muscle == facs::Muscle::OrbicularisOculiOrbital)
+        .expect("orbital ring");
+    l.muscles[orb].arc_deg = Some([340.0, 200.0]);
+    match MuscleLayout::from_json_str(&l.to_json_string(), "arc.json") {
+        Err(LayoutError::Invalid { entry, why, .. }) => {
+            assert!(entry == orb && why.contains("arc_deg"), "{entry}: {why}")
+        }
+        other => panic!("expected an invalid arc, got {other:?}"),
+    }
     // Negative force, wrong format tag, missing file.
     let neg = good.replacen("\"max_force\": 1.6", "\"max_force\": -1.0", 1);
     assert!(matches!(

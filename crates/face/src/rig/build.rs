@@ -861,9 +861,19 @@ fn build_entry(
             let [ax, ay] = e.semi_axes_cm.unwrap_or([1.0, 1.0]);
             let (c_pt, _) = surf.onto_bone(centre).ok_or_else(no_surface)?;
             let anchor = b.add_point(c_pt, PointKind::Bone)?;
+            // A part of a ring counts its angles from the lateral side: -x on the right (the entry's
+            // side), +x when mirrored. A whole ring is symmetric and keeps +x.
+            let lateral = if mirror || e.arc_deg.is_none() { 1.0 } else { -1.0 };
+            let [from, to] = e.arc_deg.unwrap_or([0.0, 360.0]);
             for k in 0..e.fibers {
-                let a = k as f32 / e.fibers as f32 * std::f32::consts::TAU;
-                let ring = centre + Vec3::new(a.cos() * ax * s, a.sin() * ay * s, 0.0);
+                // A whole ring closes on itself; a part of one has fibers at both its ends.
+                let t = match e.arc_deg {
+                    None => k as f32 / e.fibers as f32,
+                    Some(_) if e.fibers > 1 => k as f32 / (e.fibers - 1) as f32,
+                    Some(_) => 0.5,
+                };
+                let a = (from + t * (to - from)).to_radians();
+                let ring = centre + Vec3::new(lateral * a.cos() * ax * s, a.sin() * ay * s, 0.0);
                 add_fiber(b, ring, anchor)?;
             }
         }

@@ -55,6 +55,12 @@ pub struct MuscleEntry {
     /// Ring plane normal (sphincter); default +z.
     #[serde(default)]
     pub normal: Option<[f32; 3]>,
+    /// The part of the ring this entry's fibers lie on (sphincter), `[from, to]` in degrees
+    /// counter-clockwise as seen from the front, 0 = lateral, 90 = up, 180 = medial, 270 = down
+    /// (mirrored with the entry); default the whole ring. Fibers are spread evenly over it, so
+    /// entries of one ring with more fibers per degree pull harder there.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arc_deg: Option<[f32; 2]>,
     /// Number of fibers.
     pub fibers: u32,
     /// Width over which a linear muscle's insertions are spread, across the pull, cm.
@@ -310,7 +316,11 @@ impl MuscleLayout {
                 {
                     return Err(bad("normal must be finite and not zero"));
                 }
-                if m.fibers < 3 {
+                if let Some([from, to]) = m.arc_deg {
+                    if !(from.is_finite() && to.is_finite() && from < to && to - from <= 360.0) {
+                        return Err(bad("arc_deg must be [from, to] with from < to <= from + 360"));
+                    }
+                } else if m.fibers < 3 {
                     return Err(bad("a sphincter needs at least 3 fibers"));
                 }
             }
