@@ -321,18 +321,20 @@ fn check_unilateral_moves_only_its_side(f: Face) {
     assert!(far_left < 0.1 * right, "left cheek still: {far_left}");
 }
 
-fn check_masking_6_after_12_raises_corners_less(f: Face) {
-    let alone = pose(f.clone(), "6E");
-    let raise_alone = alone.d(48).y;
-    let mut smiled = f;
-    smiled.pose("12E").expect("12");
-    let before = smiled.landmark_positions()[48];
-    smiled.pose("6E+12E").expect("6 after 12");
-    let raise_after = smiled.landmark_positions()[48].y - before.y;
-    assert!(raise_alone > 0.0, "6 alone lifts the corner a little: {raise_alone}");
+/// Masking by stretch (the paper's hardening skin): the smile's corner rises less and less per unit
+/// of intensity as its skin stretches, so the last fifth of the range (D to E) lifts it far less
+/// per unit than the range from A to C.
+fn check_masking_the_stretched_smile_saturates(f: Face) {
+    let lift = |aus: &str| pose(f.clone(), aus).d(48).y;
+    let (a, c, d, e) = (lift("12A"), lift("12C"), lift("12D"), lift("12E"));
+    let scale = facs::IntensityScale::default();
+    let v = |l: char| scale.value(facs::Intensity::from_letter(l));
+    let early = (c - a) / (v('C') - v('A'));
+    let late = (e - d) / (v('E') - v('D'));
+    assert!(early > 0.0, "the smile lifts the corner: A {a}, C {c}");
     assert!(
-        raise_after < raise_alone,
-        "on the stretched smile, 6 lifts it less: {raise_after} vs {raise_alone}"
+        late < 0.5 * early,
+        "the stretched smile resists: D to E lifts {late} cm per unit, A to C {early}"
     );
 }
 
@@ -392,7 +394,7 @@ au_tests!(
     check_25_26_27_mouth_opens,
     check_43_45_eyes_close,
     check_unilateral_moves_only_its_side,
-    check_masking_6_after_12_raises_corners_less,
+    check_masking_the_stretched_smile_saturates,
     check_interaction_2_plus_4_is_not_the_sum,
     check_nothing_passes_through_bone,
 );

@@ -18,7 +18,11 @@ use bytemuck::{Pod, Zeroable};
 ///   `compression` factor `c` in (0, 1], stiffness `c k0`.
 ///
 /// Strains at or beyond the limit are evaluated at `e_max (1 - 1e-4)`: the tension is then huge but
-/// finite, and the solver's stretch guard keeps arcs below the limit in the first place.
+/// finite, and beyond that strain it grows along its tangent there (slope `k0 10^8`, the spring
+/// constant reported), so an arc that something other than the relaxation pushed past its limit (a
+/// turning jaw, a bone floor) is pulled back within a sweep or two: the move `T / K` is its
+/// overstretch. (Continuing with slope `k0 10^4` against a spring constant of `k0 10^8` froze such an
+/// arc's ends.) The solver's stretch guard keeps arcs below the limit in the first place.
 ///
 /// A law may also carry a **shape stiffness** `s` ([`SpringLaw::with_shape`]): each arc of it then
 /// also pulls its ends' *displacements from rest* together, with force `s ((x_j - x_i) - (X_j - X_i))`
@@ -109,10 +113,15 @@ impl SpringLaw {
         let ext = len - rest_len;
         if ext >= 0.0 {
             let e_max = self.limit_stretch - 1.0;
-            let ratio = (ext / (rest_len * e_max)).min(1.0 - LIMIT_GUARD);
+            let span = rest_len * e_max;
+            let ratio = (ext / span).min(1.0 - LIMIT_GUARD);
             let soft = 1.0 / (1.0 - ratio);
+            // Past the limit the tension goes on along its tangent there (slope k0 soft^2, the spring
+            // constant reported), so the relaxation takes the overstretch back instead of freezing.
+            let ext_c = ratio * span;
+            let ext_t = if ext > ext_c { ext_c + soft * (ext - ext_c) } else { ext };
             ArcForce {
-                tension: self.stiffness * ext * soft,
+                tension: self.stiffness * ext_t * soft,
                 stiffness: self.stiffness * soft * soft,
             }
         } else {

@@ -153,8 +153,15 @@ fn masking_stretched_skin_moves_less_and_no_arc_passes_its_limit() {
         stretched < 0.7 * relaxed,
         "pre-stretched skin moved {stretched}, relaxed {relaxed}"
     );
+    // Past its limit an arc's tension goes on along its tangent there, k0 / LIMIT_GUARD^2 = 10^8 k0:
+    // a force of 10^4 stretches the sheet's arcs past their limit by a thousandth at most.
     let (_, worst) = centre_displacement(1.25, 1.0e4);
-    assert!(worst < 1.0, "an arc passed its limit stretch: l / l_limit = {worst}");
+    assert!(worst < 1.002, "an arc passed its limit stretch: l / l_limit = {worst}");
+    let (_, worst) = centre_displacement(1.25, 10.0);
+    assert!(
+        worst < 1.0 + 1.0e-5,
+        "an arc passed its limit stretch: l / l_limit = {worst}"
+    );
 }
 
 #[test]

@@ -68,7 +68,7 @@ impl Default for RigConfig {
             muscle_head: SpringLaw::new(30.0, 1.5, 0.3),
             tissue_shear: 0.5,
             tissue_normal: 6.0,
-            tissue_limit_stretch: 10.0,
+            tissue_limit_stretch: 40.0,
             jaw_tissue_factor: 2.0,
             force_scale: 11.5,
             head_falloff: 1.75,

@@ -13,7 +13,8 @@ use glam::Vec3;
 
 /// The unbalanced force F and the summed spring constant K at point `i` for positions `x`.
 ///
-/// Also returns the smallest remaining slack (cm) of its arcs before their limit stretch.
+/// Also returns the smallest remaining slack (cm) of its arcs before their limit stretch (negative
+/// where an arc is past it).
 #[inline]
 pub(super) fn gather(net: &TensionNet, x: &[[f32; 4]], ext: Vec3, i: usize) -> (Vec3, f32, f32) {
     let xi = Vec3::from_slice(&x[i]);
@@ -33,12 +34,49 @@ pub(super) fn gather(net: &TensionNet, x: &[[f32; 4]], ext: Vec3, i: usize) -> (
         force += d * law.shape;
         k_sum += arc.stiffness;
         k_sum += law.shape;
-        let slack = law.limit_length(rest) - len;
-        if slack > 0.0 {
-            min_slack = min_slack.min(slack);
-        }
+        // Every arc counts, those at or past their limit (slack <= 0) too: those may only shorten.
+        min_slack = min_slack.min(law.limit_length(rest) - len);
     }
     (force, k_sum, min_slack)
+}
+
+/// How far past its limit one sweep may carry an arc, per end, as a share of its rest length.
+///
+/// The spring law goes on past the limit along its tangent there (stiffness `k0 10^8`), so the next
+/// sweep takes any overstretch back. A guard that allowed no lengthening at all at the limit locked
+/// chains of taut arcs: a point between two of them could not move towards the one that pulled it,
+/// nor its neighbour towards it, and the whole chain (the skin under an opening jaw) froze torn.
+pub(crate) const LIMIT_CREEP: f32 = 0.02;
+
+/// The stretch guard on a move `step` of point `i`: the longest part `t step` (0 <= t <= 1) of it
+/// along which none of the point's arcs lengthens by more than half its slack before its limit
+/// (both ends may move, so each takes at most half) plus [`LIMIT_CREEP`] of its rest length. A move
+/// that shortens an arc is never held back by it, so a point next to a taut arc can still move along
+/// it or away from the pull of the others.
+#[inline]
+pub(super) fn guard_step(net: &TensionNet, x: &[[f32; 4]], i: usize, step: Vec3) -> Vec3 {
+    let s2 = step.dot(step);
+    if !(s2 > 0.0) {
+        return step;
+    }
+    let xi = Vec3::from_slice(&x[i]);
+    let mut t = 1.0f32;
+    for (j, rest, law) in net.row(i) {
+        let law = &net.laws[law as usize];
+        let a = Vec3::from_slice(&x[j as usize]) - xi;
+        let len = a.length();
+        let allowed = len + 0.5 * (law.limit_length(rest) - len).max(0.0) + LIMIT_CREEP * rest;
+        let after = a - step * t;
+        if after.dot(after) <= allowed * allowed {
+            continue;
+        }
+        // The positive root of |a - t step|^2 = allowed^2 (|a| <= allowed, so there is one).
+        let a_s = a.dot(step);
+        let c = len * len - allowed * allowed;
+        let root = (a_s + (a_s * a_s - s2 * c).max(0.0).sqrt()) / s2;
+        t = t.min(root.max(0.0));
+    }
+    step * t
 }
 
 /// Advances point `i` from `x` given its gathered force, spring sum and slack: returns its new position
@@ -60,13 +98,12 @@ pub(super) fn advance(
     let prev = Vec3::from_slice(&input.prev[i]);
     let target = (xi + dl * input.gamma - prev) * input.omega + prev;
     let mut step = target - xi;
-    // Stretch guard: both ends may move, so each may take at most half of the smallest slack.
+    // Stretch guard: a move shorter than half the smallest slack passes; a longer one (or any move
+    // of a point with an arc at its limit) is cut where it would overstretch one of its arcs.
     let guard = 0.5 * min_slack;
-    let len = step.length();
-    if len > guard {
-        step *= guard / len;
+    if step.length() > guard {
+        step = guard_step(net, input.x, i, step);
     }
-    let _ = net;
     (project_floor(xi + step, floor, input.x), plain.length())
 }
 

@@ -191,8 +191,9 @@ pub(crate) fn wgsl_constants() -> String {
         ("DIVERGED", reason::DIVERGED),
         ("SCHEDULE", reason::SCHEDULE),
     ];
-    let f32s: [(&str, f32); 4] = [
+    let f32s: [(&str, f32); 5] = [
         ("LIMIT_GUARD", crate::spring::LIMIT_GUARD),
+        ("LIMIT_CREEP", crate::solver::reference::LIMIT_CREEP),
         ("IMPROVEMENT", IMPROVEMENT),
         ("RESTART_GROWTH", RESTART_GROWTH),
         ("DIVERGED_GROWTH", DIVERGED_GROWTH),
@@ -386,6 +387,7 @@ mod tests {
         assert_eq!(value("RESTART_GROWTH") as f32, RESTART_GROWTH);
         assert_eq!(value("DIVERGED_GROWTH") as f32, DIVERGED_GROWTH);
         assert_eq!(value("LIMIT_GUARD") as f32, crate::spring::LIMIT_GUARD);
+        assert_eq!(value("LIMIT_CREEP") as f32, crate::solver::reference::LIMIT_CREEP);
         assert_eq!(value("SLICE"), crate::net::SLICE as f64);
         assert_eq!(value("NONE"), NONE as f64);
         assert_eq!(value("SCHEDULE"), reason::SCHEDULE as f64);

@@ -9,9 +9,10 @@
 //! (the gather offsets). Bone-floor anchors come with the input and are checked here before use.
 
 use crate::net::{FloorRecord, NO_FLOOR, PointKind, SLICE, TensionNet};
-use crate::solver::{SweepInput, SweepStats};
+use crate::solver::{SweepInput, SweepStats, reference};
 use crate::spring::LIMIT_GUARD;
 use core::arch::x86_64::*;
+use glam::Vec3;
 
 /// After a 4x4-block transpose of 16 records, lane `m` holds point `4 (m % 4) + m / 4`: permuting by
 /// this table (its own inverse) restores point order, and applies the same shuffle before a store.
@@ -361,18 +362,28 @@ unsafe fn slice<const LAW_REGS: bool, const SHAPE: bool>(
             // `SpringLaw::eval`, both branches, blended.
             let ext = _mm512_sub_ps(len, rest);
             let tension_side = _mm512_cmp_ps_mask::<_CMP_GE_OQ>(ext, zero);
-            let ratio = _mm512_min_ps(_mm512_div_ps(ext, _mm512_mul_ps(rest, e_max)), limit_ratio);
+            let span = _mm512_mul_ps(rest, e_max);
+            let ratio = _mm512_min_ps(_mm512_div_ps(ext, span), limit_ratio);
             let soft = _mm512_div_ps(one, _mm512_sub_ps(one, ratio));
+            // Past the limit, along the tangent there.
+            let ext_c = _mm512_mul_ps(ratio, span);
+            let past = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(ext, ext_c);
+            let ext_t = _mm512_mask_blend_ps(
+                past,
+                ext,
+                _mm512_add_ps(ext_c, _mm512_mul_ps(soft, _mm512_sub_ps(ext, ext_c))),
+            );
             let tension = _mm512_mask_blend_ps(
                 tension_side,
                 _mm512_mul_ps(kc, ext),
-                _mm512_mul_ps(_mm512_mul_ps(k, ext), soft),
+                _mm512_mul_ps(_mm512_mul_ps(k, ext_t), soft),
             );
             let stiffness = _mm512_mask_blend_ps(tension_side, kc, _mm512_mul_ps(_mm512_mul_ps(k, soft), soft));
             let pulls = real & _mm512_cmp_ps_mask::<_CMP_GT_OQ>(len, zero);
             let w = _mm512_div_ps(tension, len);
             let slack = _mm512_sub_ps(_mm512_mul_ps(rest, limit), len);
-            let slackens = real & _mm512_cmp_ps_mask::<_CMP_GT_OQ>(slack, zero);
+            // Every real arc's slack counts (negative past the limit), as the reference's `min`.
+            let slackens = real & _mm512_cmp_ps_mask::<_CMP_ORD_Q>(slack, slack);
             (
                 pulls,
                 _mm512_mul_ps(dx, w),
@@ -484,12 +495,29 @@ unsafe fn slice<const LAW_REGS: bool, const SHAPE: bool>(
     let guard = _mm512_mul_ps(_mm512_set1_ps(0.5), min_slack);
     let step_len = _mm512_sqrt_ps(dot!(sx, sy, sz, sx, sy, sz));
     let guarded = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(step_len, guard);
+    let guarded = guarded & free;
     if guarded != 0 {
-        // Rare (a move that would overstretch an arc): spare the divider otherwise.
-        let shrink = _mm512_div_ps(guard, step_len);
-        sx = _mm512_mask_mul_ps(sx, guarded, sx, shrink);
-        sy = _mm512_mask_mul_ps(sy, guarded, sy, shrink);
-        sz = _mm512_mask_mul_ps(sz, guarded, sz, shrink);
+        // Rare (a move that might overstretch an arc): `reference::guard_step` lane by lane.
+        let (mut ax_, mut ay_, mut az_) = ([0.0f32; SLICE], [0.0f32; SLICE], [0.0f32; SLICE]);
+        // SAFETY: each array holds 16 floats.
+        unsafe {
+            _mm512_storeu_ps(ax_.as_mut_ptr(), sx);
+            _mm512_storeu_ps(ay_.as_mut_ptr(), sy);
+            _mm512_storeu_ps(az_.as_mut_ptr(), sz);
+        }
+        let mut lanes = guarded;
+        while lanes != 0 {
+            let l = lanes.trailing_zeros() as usize;
+            lanes &= lanes - 1;
+            let step = reference::guard_step(net, input.x, g * SLICE + l, Vec3::new(ax_[l], ay_[l], az_[l]));
+            (ax_[l], ay_[l], az_[l]) = (step.x, step.y, step.z);
+        }
+        // SAFETY: each array holds 16 floats.
+        unsafe {
+            sx = _mm512_loadu_ps(ax_.as_ptr());
+            sy = _mm512_loadu_ps(ay_.as_ptr());
+            sz = _mm512_loadu_ps(az_.as_ptr());
+        }
     }
     let (wx, wy, wz) = project_floor!(_mm512_add_ps(xx, sx), _mm512_add_ps(xy, sy), _mm512_add_ps(xz, sz));
 

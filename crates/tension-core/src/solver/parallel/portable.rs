@@ -73,7 +73,13 @@ unsafe fn gather_slice(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
             // soft = span / (span - ext_c) is the hardening factor; q folds the divisions by denom and len.
             let q = 1.0 / (denom * len.max(1.0e-30));
             let soft = span * len * q;
-            let w = if len > 0.0 { scale * ext * span * q } else { 0.0 };
+            // Past the limit the tension goes on along its tangent there (`SpringLaw::eval`).
+            let ext_t = if tension && ext > ext_c {
+                ext_c + span * (ext - ext_c) / denom
+            } else {
+                ext
+            };
+            let w = if len > 0.0 { scale * ext_t * span * q } else { 0.0 };
             acc.fx[l] += dx * w;
             acc.fy[l] += dy * w;
             acc.fz[l] += dz * w;
@@ -84,7 +90,7 @@ unsafe fn gather_slice(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
             acc.fz[l] += dz * lw.shape;
             acc.k[l] += lw.shape;
             let slack = r * lw.limit_stretch - len;
-            if slack > 0.0 && slack < acc.slack[l] {
+            if slack < acc.slack[l] {
                 acc.slack[l] = slack;
             }
         }

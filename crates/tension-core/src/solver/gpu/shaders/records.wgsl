@@ -76,7 +76,7 @@ struct Control {
     since_best: u32,
 }
 
-// MAX_BATCH, MAX_LAWS, NONE, NO_FLOOR, FIXED_BIT, LIMIT_GUARD, SLICE, the workgroup sizes, the
+// MAX_BATCH, MAX_LAWS, NONE, NO_FLOOR, FIXED_BIT, LIMIT_GUARD, LIMIT_CREEP, SLICE, the workgroup sizes, the
 // schedule's thresholds and the halt reasons are generated from their Rust twins
 // (records::wgsl_constants) and prefixed to every stage: never typed here.
 const BIG: f32 = 1.0e38;

@@ -28,9 +28,16 @@ fn eval_law(law: SpringLaw, len: f32, rest: f32) -> vec2<f32> {
     let e = len - rest;
     if e >= 0.0 {
         let e_max = law.limit_stretch - 1.0;
-        let ratio = min(e / (rest * e_max), 1.0 - LIMIT_GUARD);
+        let span = rest * e_max;
+        let ratio = min(e / span, 1.0 - LIMIT_GUARD);
         let soft = 1.0 / (1.0 - ratio);
-        return vec2<f32>(law.stiffness * e * soft, law.stiffness * soft * soft);
+        // Past the limit the tension goes on along its tangent there.
+        let e_c = ratio * span;
+        var e_t = e;
+        if e > e_c {
+            e_t = e_c + soft * (e - e_c);
+        }
+        return vec2<f32>(law.stiffness * e_t * soft, law.stiffness * soft * soft);
     }
     let k = law.stiffness * law.compression;
     return vec2<f32>(k * e, k);
@@ -88,10 +95,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation
                 force = force + d * law.shape;
                 k_sum = k_sum + arc.y;
                 k_sum = k_sum + law.shape;
-                let slack = s.rest_len * law.limit_stretch - len;
-                if slack > 0.0 {
-                    min_slack = min(min_slack, slack);
-                }
+                // Every arc counts, those at or past their limit (slack <= 0) too.
+                min_slack = min(min_slack, s.rest_len * law.limit_stretch - len);
             }
             // reference::advance
             var dl = vec3<f32>(0.0);
@@ -103,11 +108,31 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation
             let p = prev[i].xyz;
             let target_pos = (xi + dl * params.gamma - p) * params.omega + p;
             var mv = target_pos - xi;
-            // Stretch guard: both ends may move, so each may take at most half of the smallest slack.
+            // Stretch guard (reference::guard_step): a move shorter than half the smallest slack
+            // passes; a longer one is cut where it would lengthen one of the point's arcs by more
+            // than half its slack plus LIMIT_CREEP of its rest length.
             let guard = 0.5 * min_slack;
             let mv_len = length3(mv);
-            if mv_len > guard {
-                mv = mv * (guard / mv_len);
+            let s2 = dot3(mv, mv);
+            if mv_len > guard && s2 > 0.0 {
+                var t = 1.0;
+                for (var c = 0u; c < degree; c++) {
+                    let s = slots[base + c * SLICE];
+                    let law = laws.laws[s.law];
+                    let a = x[s.neighbour].xyz - xi;
+                    let len = length3(a);
+                    let allowed = len + 0.5 * max(s.rest_len * law.limit_stretch - len, 0.0)
+                        + LIMIT_CREEP * s.rest_len;
+                    let after = a - mv * t;
+                    if dot3(after, after) <= allowed * allowed {
+                        continue;
+                    }
+                    let a_s = dot3(a, mv);
+                    let cc = len * len - allowed * allowed;
+                    let root = (a_s + sqrt(max(a_s * a_s - s2 * cc, 0.0))) / s2;
+                    t = min(t, max(root, 0.0));
+                }
+                mv = mv * t;
             }
             let new_pos = project_floor(xi + mv, fl);
             res = length3(plain);
