@@ -225,8 +225,47 @@ impl Face {
         rigid: &RigidStatus,
         mut on_frame: impl FnMut(&Face, &FaceFrame),
     ) -> Result<Vec<Increment>, RigError> {
+        let mut steps = self.begin_status(muscles, rigid)?;
+        let mut reports = Vec::with_capacity(steps.of() as usize);
+        while let Some(inc) = self.step_status(&mut steps)? {
+            reports.push(inc);
+            // Each increment is a frame: the face holds its positions and its status when reported.
+            let (m, r) = (self.muscles.clone(), self.rigid);
+            on_frame(
+                self,
+                &FaceFrame {
+                    index: (inc.step - 1) as usize,
+                    muscles: &m,
+                    rigid: &r,
+                    increment: inc,
+                },
+            );
+        }
+        Ok(reports)
+    }
+
+    /// Prepares moving the face to a muscle and rigid status in the configured number of
+    /// increments, one [`Face::step_status`] call per increment: [`Face::apply_status`] one step at
+    /// a time, for a caller that draws (or hands back control) between increments. The whole
+    /// change is validated here; nothing moves until the first step.
+    pub fn begin_status(&mut self, muscles: &MuscleStatus, rigid: &RigidStatus) -> Result<StatusSteps, RigError> {
+        self.begin_status_in(muscles, rigid, self.increments)
+    }
+
+    /// Prepares one frame of [`Face::play`]: the status of `timeline` at `t` seconds (through this
+    /// face's tables) in a single warm-started increment, taken by one [`Face::step_status`].
+    pub fn begin_timeline_frame(&mut self, timeline: &Timeline, t: f64) -> Result<StatusSteps, RigError> {
+        let (m, r) = timeline.sample_status(t, &self.table, &self.scale);
+        self.begin_status_in(&m, &r, 1)
+    }
+
+    fn begin_status_in(
+        &mut self,
+        muscles: &MuscleStatus,
+        rigid: &RigidStatus,
+        n: u32,
+    ) -> Result<StatusSteps, RigError> {
         let change = self.change_to(muscles, rigid);
-        let n = self.increments;
         // Validate the whole change before anything moves.
         drop(tension_core::Increments::new(
             &mut self.solver,
@@ -234,32 +273,53 @@ impl Face {
             1,
             IncrementPolicy::Converge,
         )?);
-        let start_act: Vec<f32> = change
+        let start_act = change
             .activations
             .iter()
             .map(|&(m, _)| self.solver.activations()[m as usize])
             .collect();
-        let start_hinge: Vec<f32> = change
+        let start_hinge = change
             .hinge_angles
             .iter()
             .map(|&(b, _)| self.solver.hinge_angles()[b as usize])
             .collect();
-        let (start_m, start_r) = (self.muscles.clone(), self.rigid);
-        let mut reports = Vec::with_capacity(n as usize);
-        for k in 1..=n {
+        Ok(StatusSteps {
+            change,
+            start_act,
+            start_hinge,
+            start_muscles: self.muscles.clone(),
+            start_rigid: self.rigid,
+            muscles: muscles.clone(),
+            rigid: *rigid,
+            done: 0,
+            n: n.max(1),
+        })
+    }
+
+    /// Takes the next increment of `steps` (from [`Face::begin_status`] or
+    /// [`Face::begin_timeline_frame`] on this face): the net's activations and hinge angles move
+    /// `k / n` of the way from where they were when the change began, the solver relaxes
+    /// (warm-started), and the face's status becomes that of the increment. `None` once every
+    /// increment is taken.
+    pub fn step_status(&mut self, steps: &mut StatusSteps) -> Result<Option<Increment>, RigError> {
+        while steps.done < steps.n {
+            steps.done += 1;
+            let (k, n) = (steps.done, steps.n);
             let t = k as f32 / n as f32;
             let lerp = |a: f32, b: f32| if k == n { b } else { a + (b - a) * t };
             let step = StatusChange {
-                activations: change
+                activations: steps
+                    .change
                     .activations
                     .iter()
-                    .zip(&start_act)
+                    .zip(&steps.start_act)
                     .map(|(&(m, a1), &a0)| (m, lerp(a0, a1)))
                     .collect(),
-                hinge_angles: change
+                hinge_angles: steps
+                    .change
                     .hinge_angles
                     .iter()
-                    .zip(&start_hinge)
+                    .zip(&steps.start_hinge)
                     .map(|(&(b, a1), &a0)| (b, lerp(a0, a1)))
                     .collect(),
             };
@@ -268,27 +328,19 @@ impl Face {
                 Some(r) => r?.report,
                 None => continue,
             };
-            let inc = Increment { step: k, of: n, report };
-            reports.push(inc);
-            // Each increment is a frame: the face holds its positions and its status when reported.
             self.muscles = if k == n {
-                muscles.clone()
+                steps.muscles.clone()
             } else {
-                start_m.lerp(muscles, t)
+                steps.start_muscles.lerp(&steps.muscles, t)
             };
-            self.rigid = if k == n { *rigid } else { lerp_rigid(&start_r, rigid, t) };
-            let (m, r) = (self.muscles.clone(), self.rigid);
-            on_frame(
-                self,
-                &FaceFrame {
-                    index: (k - 1) as usize,
-                    muscles: &m,
-                    rigid: &r,
-                    increment: inc,
-                },
-            );
+            self.rigid = if k == n {
+                steps.rigid
+            } else {
+                lerp_rigid(&steps.start_rigid, &steps.rigid, t)
+            };
+            return Ok(Some(Increment { step: k, of: n, report }));
         }
-        Ok(reports)
+        Ok(None)
     }
 
     /// The muscle and rigid status an AU set asks for, through this face's tables.
@@ -316,20 +368,64 @@ impl Face {
         fps: f64,
         mut on_frame: impl FnMut(&Face, &FaceFrame),
     ) -> Result<usize, RigError> {
-        let saved = self.increments;
-        self.increments = 1;
         let mut count = 0;
         for (i, t) in timeline.frame_times(fps).enumerate() {
-            let (m, r) = timeline.sample_status(t, &self.table, &self.scale);
-            let res = self.apply_status(&m, &r, |face, f| on_frame(face, &FaceFrame { index: i, ..*f }));
-            if let Err(e) = res {
-                self.increments = saved;
-                return Err(e);
+            let mut steps = self.begin_timeline_frame(timeline, t)?;
+            while let Some(inc) = self.step_status(&mut steps)? {
+                let (m, r) = (self.muscles.clone(), self.rigid);
+                on_frame(
+                    self,
+                    &FaceFrame {
+                        index: i,
+                        muscles: &m,
+                        rigid: &r,
+                        increment: inc,
+                    },
+                );
             }
             count += 1;
         }
-        self.increments = saved;
         Ok(count)
+    }
+}
+
+/// A change of a [`Face`]'s status under way, taken one increment at a time by
+/// [`Face::step_status`]: from [`Face::begin_status`] (the face's configured increments) or
+/// [`Face::begin_timeline_frame`] (one). It interpolates from the state the face had when the
+/// change began, and belongs to that face.
+#[derive(Debug, Clone)]
+pub struct StatusSteps {
+    change: StatusChange,
+    start_act: Vec<f32>,
+    start_hinge: Vec<f32>,
+    start_muscles: MuscleStatus,
+    start_rigid: RigidStatus,
+    muscles: MuscleStatus,
+    rigid: RigidStatus,
+    done: u32,
+    n: u32,
+}
+
+impl StatusSteps {
+    /// Increments taken so far.
+    pub fn done(&self) -> u32 {
+        self.done
+    }
+    /// Increments in all.
+    pub fn of(&self) -> u32 {
+        self.n
+    }
+    /// Whether every increment is taken.
+    pub fn is_finished(&self) -> bool {
+        self.done >= self.n
+    }
+    /// The muscle status the change ends at.
+    pub fn target_muscles(&self) -> &MuscleStatus {
+        &self.muscles
+    }
+    /// The rigid status the change ends at.
+    pub fn target_rigid(&self) -> &RigidStatus {
+        &self.rigid
     }
 }
 

@@ -8,7 +8,7 @@ pub mod estimate;
 pub mod layout;
 
 pub use build::{RigConfig, RigMap, build_net};
-pub use drive::{Face, FaceFrame};
+pub use drive::{Face, FaceFrame, StatusSteps};
 pub use layout::{LayoutError, MuscleLayout};
 
 use crate::{EyeLids, GeneratedHead, JawHinge, Landmarks68, Mesh};
