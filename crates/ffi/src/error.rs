@@ -171,12 +171,6 @@ impl From<face::RigError> for Error {
     }
 }
 
-impl From<facs::NotationError> for Error {
-    fn from(e: facs::NotationError) -> Error {
-        Error::from_source(TensionStatus::Notation, &e)
-    }
-}
-
 impl From<facs::LoadError> for Error {
     fn from(e: facs::LoadError) -> Error {
         let status = match &e {

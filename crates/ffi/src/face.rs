@@ -386,8 +386,9 @@ pub unsafe extern "C" fn tension_face_set_increments(face: *mut TensionFace, inc
     })
 }
 
+/// Notation parsed as `Face::pose` parses it (its errors read `FACS: ...`).
 fn parse_notation(notation: &str) -> Result<facs::AuSet, Error> {
-    Ok(facs::AuSet::parse(notation)?)
+    facs::AuSet::parse(notation).map_err(|e| face::RigError::Facs(e).into())
 }
 
 /// Reads the muscle status a caller gives: one activation in [0, 1] per channel, in channel order.
@@ -801,10 +802,8 @@ mod tests {
     fn a_face_poisoned_by_a_panic_refuses_later_calls_with_the_panic_code() {
         let mut raw = std::ptr::null_mut();
         // SAFETY: `raw` is a writable pointer.
-        assert_eq!(
-            unsafe { tension_face_new_default(face::MIN_RESOLUTION, &mut raw) },
-            TensionStatus::Ok
-        );
+        let made = unsafe { tension_face_new_default(face::MIN_RESOLUTION, &mut raw) };
+        assert_eq!(made, TensionStatus::Ok);
         // A panic while the face is locked, caught by the guard as in every exported function.
         let status = guard("tension_test", || {
             // SAFETY: `raw` is live.
