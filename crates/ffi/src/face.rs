@@ -432,6 +432,7 @@ pub unsafe extern "C" fn tension_face_pose(
     increments: *mut u32,
 ) -> TensionStatus {
     guard("tension_face_pose", || {
+        let write_count = ptr::check_out_opt(increments, "increments")?;
         // SAFETY: a NUL-terminated string or null, as the caller guarantees.
         let notation = unsafe { ptr::read_str(notation, "notation") }?;
         let aus = parse_notation(notation)?;
@@ -443,8 +444,8 @@ pub unsafe extern "C" fn tension_face_pose(
                 Ok(s.face.apply_status(&m, &r, |_, _| {})?.len())
             })
         }?;
-        if !increments.is_null() {
-            // SAFETY: non-null, so writable, as the caller guarantees.
+        if write_count {
+            // SAFETY: non-null and aligned, so writable, as the caller guarantees.
             unsafe { ptr::write_out(increments, done as u32, "increments") }?;
         }
         Ok(())
@@ -660,9 +661,10 @@ impl FaceState {
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn tension_face_step(face: *mut TensionFace, out: *mut TensionStep) -> TensionStatus {
     guard("tension_face_step", || {
+        let write_step = ptr::check_out_opt(out, "out")?;
         // SAFETY: null or live, as the caller guarantees.
         let record = unsafe { with_face(face, FaceState::step) }?;
-        if !out.is_null() {
+        if write_step {
             // SAFETY: non-null, so writable, as the caller guarantees.
             unsafe { ptr::write_out(out, record, "out") }?;
         }

@@ -108,6 +108,21 @@ pub(crate) unsafe fn write_out<T>(ptr: *mut T, value: T, what: &str) -> Result<(
     Ok(())
 }
 
+/// Checks an optional output pointer before any work, so a misaligned one refuses the call
+/// before anything changes: `true` if it is to be written.
+pub(crate) fn check_out_opt<T>(ptr: *mut T, what: &str) -> Result<bool, Error> {
+    if ptr.is_null() {
+        Ok(false)
+    } else if ptr.is_aligned() {
+        Ok(true)
+    } else {
+        Err(Error::invalid(format!(
+            "`{what}` is not aligned to {} bytes",
+            std::mem::align_of::<T>()
+        )))
+    }
+}
+
 /// A handle argument as a shared reference.
 ///
 /// # Safety

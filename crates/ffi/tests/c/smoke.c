@@ -3,7 +3,7 @@
  * its place in the message, a short buffer TENSION_STATUS_BUFFER_TOO_SMALL.
  * Built and run by crates/ffi/tests/hosts.rs against include/tension.h and libtension_ffi.a:
  *   cc -std=c99 -Wall -Wextra -Werror -I include crates/ffi/tests/c/smoke.c \
- *      target/debug/libtension_ffi.a -lpthread -ldl -lm -o smoke && ./smoke [resolution]
+ *      target/debug/libtension_ffi.a -lgcc_s -lutil -lrt -lpthread -lm -ldl -lc -o smoke && ./smoke [resolution]
  */
 #include <stdio.h>
 #include <stdlib.h>
