@@ -211,7 +211,7 @@ const char *tension_status_name(int32_t status);
 
 /**
  * The last error on the calling thread, as a NUL-terminated UTF-8 string: the message of the
- * last call that failed, or an empty string if the last call succeeded. The string is owned by
+ * last call that returns a status, or an empty string if that call succeeded. The string is owned by
  * the library and valid until the next call into the library on this thread (copy it to keep
  * it). Never null. Calling this function does not change it.
  */
@@ -226,8 +226,8 @@ size_t tension_last_error_length(void);
 /**
  * Copies the calling thread's last error, NUL-terminated, into `buf` of `len` bytes. Returns
  * `TENSION_STATUS_BUFFER_TOO_SMALL` (writing nothing) when `len` is not above
- * `tension_last_error_length`, `TENSION_STATUS_NULL_POINTER` for a null `buf`. Unlike every other
- * function it does not change the last error, whatever it returns.
+ * `tension_last_error_length`, `TENSION_STATUS_NULL_POINTER` for a null `buf`. It does not change
+ * the last error, whatever it returns.
  *
  * # Safety
  *

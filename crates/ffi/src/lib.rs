@@ -17,8 +17,9 @@
 //! Every fallible function returns a [`TensionStatus`] (`TENSION_STATUS_OK` = 0). On any other
 //! code, `tension_last_error` (or `tension_last_error_message`, a copy into your buffer) gives a
 //! one-line UTF-8 message on the calling thread: the function, then the error with its place as
-//! the library says it (`tension_face_pose: FACS: unknown action unit `12X` at byte 0`, a file's
-//! path and line). A call that succeeds clears it. No panic crosses the boundary: one is caught
+//! the library says it ("tension_face_pose: FACS: bad intensity in `12X` at byte 2: use A, B, C, D
+//! or E", a file's path and line). Every call that returns a status (and every `*_free`) first clears it, so it
+//! always belongs to the last such call. No panic crosses the boundary: one is caught
 //! and returned as `TENSION_STATUS_PANIC` (this needs the default `panic = "unwind"`; a host
 //! building this crate with `panic = "abort"` gets an abort instead).
 //!
@@ -130,7 +131,7 @@ pub extern "C" fn tension_status_name(status: i32) -> *const c_char {
 }
 
 /// The last error on the calling thread, as a NUL-terminated UTF-8 string: the message of the
-/// last call that failed, or an empty string if the last call succeeded. The string is owned by
+/// last call that returns a status, or an empty string if that call succeeded. The string is owned by
 /// the library and valid until the next call into the library on this thread (copy it to keep
 /// it). Never null. Calling this function does not change it.
 #[unsafe(no_mangle)]
@@ -147,8 +148,8 @@ pub extern "C" fn tension_last_error_length() -> usize {
 
 /// Copies the calling thread's last error, NUL-terminated, into `buf` of `len` bytes. Returns
 /// `TENSION_STATUS_BUFFER_TOO_SMALL` (writing nothing) when `len` is not above
-/// `tension_last_error_length`, `TENSION_STATUS_NULL_POINTER` for a null `buf`. Unlike every other
-/// function it does not change the last error, whatever it returns.
+/// `tension_last_error_length`, `TENSION_STATUS_NULL_POINTER` for a null `buf`. It does not change
+/// the last error, whatever it returns.
 ///
 /// # Safety
 ///
