@@ -44,7 +44,7 @@ pub mod synthetic;
 
 pub use error::{GpuError, NetError, SolveError};
 pub use increments::{Increment, IncrementPolicy, Increments, StatusChange};
-pub use muscle::{Fiber, Muscle, MuscleKind, fiber_pull};
+pub use muscle::{Fiber, Muscle, MuscleKind, fiber_pull, fiber_stiffness};
 pub use net::{FloorRecord, LawId, NO_FLOOR, NetBuilder, PointKind, SLICE, TensionNet};
 pub use rigid::{Hinge, RigidBody};
 #[cfg(feature = "gpu")]

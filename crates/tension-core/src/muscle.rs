@@ -43,6 +43,21 @@ pub struct Muscle {
     pub fibers: Vec<Fiber>,
 }
 
+/// The spring constant of one fiber's pull at muscle point `m`: how fast the pull turns (across it,
+/// `force / len`) or fades (within `taper_cm` of the anchor, `force / taper_cm`) as the point moves.
+/// It joins the point's spring sum, so the point's move `dl = df / k` never overshoots the pull: a
+/// fiber that pulls hard towards a near anchor would otherwise swing its muscle point to and fro.
+#[inline]
+pub fn fiber_stiffness(m: Vec3, a: Vec3, force: f32, taper_cm: f32, plane_normal: Vec3) -> f32 {
+    let mut d = a - m;
+    d -= plane_normal * d.dot(plane_normal);
+    let len = d.length();
+    if len <= 0.0 || force == 0.0 {
+        return 0.0;
+    }
+    force.abs() / len.max(taper_cm)
+}
+
 /// Pull of one fiber on its muscle point at position `m` towards anchor `a`.
 ///
 /// The magnitude is `force` except within `taper_cm` of the anchor, where it falls linearly to zero,

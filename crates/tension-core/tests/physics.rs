@@ -749,3 +749,52 @@ fn a_shape_stiffness_spreads_a_pull_out_of_the_sheet_smoothly_instead_of_into_a_
         ring_plain / peak_plain
     );
 }
+
+#[test]
+fn a_strong_fiber_near_its_anchor_settles_instead_of_swinging() {
+    // A hard pull (force 2) towards an anchor 0.6 cm away on a muscle point held by soft arcs
+    // (k 0.02): the pull turns and fades far faster than the arcs resist, so unless the fiber's own
+    // spring constant joins the point's sum, dl = df / k throws the point past the anchor and back.
+    for backend in [Backend::Reference, Backend::Parallel] {
+        let mut b = NetBuilder::new();
+        let soft = b.add_law(law(0.02, 3.0)).unwrap();
+        let bone = b.add_point(Vec3::new(0.0, 0.0, -1.0), PointKind::Bone).unwrap();
+        let skin = b.add_point(Vec3::ZERO, PointKind::Skin).unwrap();
+        b.add_arc(skin, bone, soft).unwrap();
+        let side = b.add_point(Vec3::new(-1.0, 0.3, -0.5), PointKind::Bone).unwrap();
+        let mp = b.add_point(Vec3::new(0.0, 0.0, -0.3), PointKind::Muscle).unwrap();
+        b.add_arc(mp, side, soft).unwrap();
+        let anchor = b.add_point(Vec3::new(0.5, 0.2, -0.6), PointKind::Bone).unwrap();
+        b.add_muscle(
+            Muscle {
+                name: "hard".into(),
+                kind: MuscleKind::Linear,
+                max_force: 2.0,
+                fibers: vec![Fiber {
+                    muscle_point: mp,
+                    anchor,
+                    heads: vec![skin],
+                }],
+            },
+            soft,
+        )
+        .unwrap();
+        let mut s = Solver::new(
+            b.build().unwrap(),
+            SolverConfig {
+                backend,
+                ..SolverConfig::default()
+            },
+        );
+        s.set_activation(0, 1.0).unwrap();
+        let report = s.solve_for(2_000).unwrap();
+        assert!(report.converged, "{backend:?}: {report:?}");
+        let a = s.position(anchor);
+        let m = s.position(mp);
+        let taper = 0.1 * (Vec3::new(0.5, 0.2, -0.6) - Vec3::new(0.0, 0.0, -0.3)).length();
+        assert!(
+            (m - a).length() < taper,
+            "{backend:?}: the muscle point reached its anchor: {m} vs {a}"
+        );
+    }
+}

@@ -6,7 +6,7 @@
 use glam::Vec3;
 
 use super::gpu::records::{FiberRecord, ForcedRecord};
-use crate::muscle::{MuscleKind, fiber_pull};
+use crate::muscle::{MuscleKind, fiber_pull, fiber_stiffness};
 use crate::net::TensionNet;
 
 /// Every fiber with a non-zero pull at `activations`, in muscle order: the inputs of
@@ -44,7 +44,17 @@ pub(crate) fn pull(fiber: &FiberRecord, x: &[[f32; 4]]) -> Vec3 {
     fiber_pull(mp, anchor, fiber.force, fiber.taper_cm, normal)
 }
 
-/// Adds the fibers' pulls at positions `x`, then the `applied` forces, into `ext` (zero before),
+/// The spring constant of one fiber record at positions `x` (the CPU twin of `forces.wgsl`'s).
+#[inline]
+pub(crate) fn stiffness(fiber: &FiberRecord, x: &[[f32; 4]]) -> f32 {
+    let mp = Vec3::from_slice(&x[fiber.muscle_point as usize]);
+    let anchor = Vec3::from_slice(&x[fiber.anchor as usize]);
+    let normal = Vec3::from_slice(&fiber.plane_normal);
+    fiber_stiffness(mp, anchor, fiber.force, fiber.taper_cm, normal)
+}
+
+/// Adds the fibers' pulls at positions `x` (and their spring constants, in the fourth component),
+/// then the `applied` forces, into `ext` (the preload before),
 /// and lists the points forced, in the order they were summed.
 pub(crate) fn sum_external_forces(
     fibers: &[FiberRecord],
@@ -55,10 +65,12 @@ pub(crate) fn sum_external_forces(
 ) {
     for fiber in fibers {
         let p = pull(fiber, x);
+        let k = stiffness(fiber, x);
         let e = &mut ext[fiber.muscle_point as usize];
         e[0] += p.x;
         e[1] += p.y;
         e[2] += p.z;
+        e[3] += k;
         forced.push(fiber.muscle_point);
     }
     for &(point, f) in applied {

@@ -477,7 +477,9 @@ impl Solver {
     }
 
     /// External force on each point at the current state (fiber pulls plus applied forces, plus
-    /// the net's [`TensionNet::preload`] where a law has a shape stiffness).
+    /// the net's [`TensionNet::preload`] where a law has a shape stiffness), `[fx, fy, fz, k]`: the
+    /// fourth component is the pulling fibers' spring constant ([`crate::fiber_stiffness`]),
+    /// which joins the point's spring sum.
     pub fn external_forces(&mut self) -> &[[f32; 4]] {
         self.update_external_forces();
         &self.ext

@@ -11,15 +11,17 @@ use super::{SweepInput, SweepStats, project_floor};
 use crate::net::TensionNet;
 use glam::Vec3;
 
-/// The unbalanced force F and the summed spring constant K at point `i` for positions `x`.
+/// The unbalanced force F and the summed spring constant K at point `i` for positions `x`, starting
+/// from the external force and spring constant `ext` (`[fx, fy, fz, k]`).
 ///
 /// Also returns the smallest remaining slack (cm) of its arcs before their limit stretch (negative
 /// where an arc is past it).
 #[inline]
-pub(super) fn gather(net: &TensionNet, x: &[[f32; 4]], ext: Vec3, i: usize) -> (Vec3, f32, f32) {
+pub(super) fn gather(net: &TensionNet, x: &[[f32; 4]], ext: [f32; 4], i: usize) -> (Vec3, f32, f32) {
     let xi = Vec3::from_slice(&x[i]);
-    let mut force = ext;
-    let mut k_sum = 0.0f32;
+    let mut force = Vec3::from_slice(&ext);
+    // The fibers pulling the point bring their own spring constant (`ext`'s fourth component).
+    let mut k_sum = ext[3];
     let mut min_slack = f32::INFINITY;
     for (j, rest, law) in net.row(i) {
         let law = &net.laws[law as usize];
@@ -115,8 +117,7 @@ pub(super) fn sweep(net: &TensionNet, input: &SweepInput, out: &mut [[f32; 4]]) 
             *o = input.x[i];
             continue;
         }
-        let ext = Vec3::from_slice(&input.ext[i]);
-        let (force, k_sum, min_slack) = gather(net, input.x, ext, i);
+        let (force, k_sum, min_slack) = gather(net, input.x, input.ext[i], i);
         let (new, residual) = advance(net, input, i, force, k_sum, min_slack);
         stats.record(i as u32, new, residual, Vec3::from_slice(&input.x[i]));
         *o = [new.x, new.y, new.z, 0.0];
@@ -129,10 +130,7 @@ impl TensionNet {
     /// point), as the reference sweep gathers it: each arc's tension along the arc, summed, with
     /// the shape stiffness's pull on the displacements (its [`TensionNet::preload`] included).
     pub fn arc_force(&self, x: &[[f32; 4]], point: u32) -> Vec3 {
-        let preload = self
-            .preload
-            .get(point as usize)
-            .map_or(Vec3::ZERO, |p| Vec3::from_slice(p));
-        gather(self, x, preload, point as usize).0
+        let preload = self.preload.get(point as usize).copied().unwrap_or_default();
+        gather(self, x, [preload[0], preload[1], preload[2], 0.0], point as usize).0
     }
 }

@@ -33,8 +33,7 @@ pub(super) fn one_pass(solver: &mut Solver) -> Result<SolveReport, SolveError> {
     while let Some(i) = queue.pop_front() {
         let i = i as usize;
         if net.kinds()[i].is_free() {
-            let e = Vec3::from_slice(&ext[i]);
-            let (force, k_sum, min_slack) = reference::gather(net, x, e, i);
+            let (force, k_sum, min_slack) = reference::gather(net, x, ext[i], i);
             let input = super::SweepInput {
                 x,
                 prev: x,

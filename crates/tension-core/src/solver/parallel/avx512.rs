@@ -286,8 +286,8 @@ unsafe fn slice<const LAW_REGS: bool, const SHAPE: bool>(
     let x0 = input.x.as_ptr().cast::<f32>();
     let (xx, xy, xz, xw) = load_soa!(p.x.cast::<f32>(), tr);
     // The reference starts each point's force at its external force and adds the arcs in row order.
-    let (mut fx, mut fy, mut fz, _) = load_soa!(p.ext.cast::<f32>(), tr);
-    let mut k_sum = zero;
+    // ... and its spring sum at the fibers' own spring constant (the fourth component).
+    let (mut fx, mut fy, mut fz, mut k_sum) = load_soa!(p.ext.cast::<f32>(), tr);
     let mut min_slack = _mm512_set1_ps(f32::INFINITY);
     // SAFETY: 16 degrees from `p.degree`.
     let degree = unsafe { _mm512_loadu_si512(p.degree.cast()) };

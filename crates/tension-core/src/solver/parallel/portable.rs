@@ -142,7 +142,8 @@ pub(super) fn sweep_slices(
                 continue;
             }
             let force = Vec3::new(acc.fx[l], acc.fy[l], acc.fz[l]) + Vec3::from_slice(&input.ext[i]);
-            let (new, residual) = reference::advance(net, input, i, force, acc.k[l], acc.slack[l]);
+            let k = input.ext[i][3] + acc.k[l];
+            let (new, residual) = reference::advance(net, input, i, force, k, acc.slack[l]);
             stats.record(i as u32, new, residual, Vec3::from_slice(&input.x[i]));
             *o = [new.x, new.y, new.z, 0.0];
         }

@@ -79,7 +79,8 @@ fn main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(local_invocation
             let degree = row_info & ~FIXED_BIT;
             let base = rows[i / SLICE] + i % SLICE;
             var force = ext[i].xyz;
-            var k_sum = 0.0;
+            // The fibers pulling the point bring their own spring constant (ext's fourth component).
+            var k_sum = ext[i].w;
             var min_slack = BIG;
             for (var c = 0u; c < degree; c++) {
                 let s = slots[base + c * SLICE];
