@@ -58,7 +58,7 @@ pub(crate) const LIMIT_CREEP: f32 = 0.02;
 #[inline]
 pub(super) fn guard_step(net: &TensionNet, x: &[[f32; 4]], i: usize, step: Vec3) -> Vec3 {
     let s2 = step.dot(step);
-    if !(s2 > 0.0) {
+    if s2.is_nan() || s2 <= 0.0 {
         return step;
     }
     let xi = Vec3::from_slice(&x[i]);
