@@ -13,19 +13,7 @@ use std::path::PathBuf;
 /// assert_eq!(animate::error::one_line(&e), "head.obj: cannot read: No such file");
 /// ```
 pub fn one_line(error: &(dyn std::error::Error + 'static)) -> String {
-    let mut text = String::new();
-    let mut cause = Some(error);
-    while let Some(e) = cause {
-        let s = e.to_string();
-        if !s.is_empty() && !text.contains(&s) {
-            if !text.is_empty() {
-                text.push_str(": ");
-            }
-            text.push_str(&s);
-        }
-        cause = e.source();
-    }
-    face::error::clip_words(&text)
+    facs::one_line(error)
 }
 
 /// Why an export or a render could not be done.

@@ -16,6 +16,26 @@ pub fn clip(text: &str) -> String {
     format!("{head}... ({} bytes in all)", text.len())
 }
 
+/// An error and its causes as one line: each cause said once (typed errors that print their
+/// source already are not followed by it again), and words longer than 80 characters clipped
+/// ([`clip_words`]), so a hostile input is never echoed whole. What the binaries print and the C
+/// ABI's last-error message say.
+pub fn one_line(error: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = String::new();
+    let mut cause = Some(error);
+    while let Some(e) = cause {
+        let s = e.to_string();
+        if !s.is_empty() && !text.contains(&s) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(&s);
+        }
+        cause = e.source();
+    }
+    clip_words(&text)
+}
+
 /// A parser's message with every word longer than 80 characters clipped (see [`clip`]), at
 /// most 600 characters in all.
 pub fn clip_words(message: &str) -> String {

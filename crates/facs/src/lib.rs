@@ -43,7 +43,7 @@ pub use arkit::{Blendshape, aus_from_blendshapes, blendshapes_from_aus};
 pub use catalogue::{ActionUnit, AuInfo, AuKind, Region, catalogue};
 pub use emotion::{Emotion, emotion_prototype};
 pub use error::{JsonError, LoadError, NotationError, OpenFaceError, StatusError, TimelineError, UnknownName};
-pub use error::{clip, clip_words};
+pub use error::{clip, clip_words, one_line};
 pub use intensities::AuIntensities;
 pub use intensity::{Intensity, IntensityScale, PerLetter};
 pub use load::{MAX_TIMELINE_FILE_BYTES, load_timeline, load_timeline_with};

@@ -111,19 +111,7 @@ impl Error {
     /// A typed error of the library crates with its code: the message is the error and its
     /// causes on one line, each said once, as the `animate` binary prints them.
     pub(crate) fn from_source(status: TensionStatus, error: &(dyn std::error::Error + 'static)) -> Error {
-        let mut text = String::new();
-        let mut cause = Some(error);
-        while let Some(e) = cause {
-            let s = e.to_string();
-            if !s.is_empty() && !text.contains(&s) {
-                if !text.is_empty() {
-                    text.push_str(": ");
-                }
-                text.push_str(&s);
-            }
-            cause = e.source();
-        }
-        Error::new(status, facs::clip_words(&text))
+        Error::new(status, facs::one_line(error))
     }
 }
 
