@@ -1,7 +1,8 @@
 //! The spring law of an arc: stiffness that grows with stretch, without bound near a limit stretch.
 //!
 //! This is what makes masking fall out of the physics: stretched skin has a large spring constant k,
-//! so the move df / k caused by any further force approaches zero, and no arc can pass its limit.
+//! so the move df / k caused by any further force approaches zero, and an arc passes its limit only
+//! under a force beyond its tension there, by that excess over `k0 10^8`.
 
 use crate::error::NetError;
 use bytemuck::{Pod, Zeroable};
@@ -22,7 +23,8 @@ use bytemuck::{Pod, Zeroable};
 /// constant reported), so an arc that something other than the relaxation pushed past its limit (a
 /// turning jaw, a bone floor) is pulled back within a sweep or two: the move `T / K` is its
 /// overstretch. (Continuing with slope `k0 10^4` against a spring constant of `k0 10^8` froze such an
-/// arc's ends.) The solver's stretch guard keeps arcs below the limit in the first place.
+/// arc's ends.) The solver's stretch guard keeps a sweep from carrying an arc more than 2 % of its
+/// rest length past its limit in the first place.
 ///
 /// A law may also carry a **shape stiffness** `s` ([`SpringLaw::with_shape`]): each arc of it then
 /// also pulls its ends' *displacements from rest* together, with force `s ((x_j - x_i) - (X_j - X_i))`
