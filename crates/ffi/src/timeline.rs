@@ -42,6 +42,23 @@ pub(crate) fn check_fps(fps: f64) -> Result<f64, Error> {
     }
 }
 
+/// Hands a new timeline handle to the caller through `out`.
+///
+/// # Safety
+///
+/// `out` is valid for writing one pointer.
+unsafe fn give_timeline(out: *mut *mut TensionTimeline, timeline: facs::Timeline) {
+    // SAFETY: as the caller guarantees.
+    unsafe {
+        ptr::give(
+            out,
+            TensionTimeline {
+                inner: Arc::new(timeline),
+            },
+        )
+    }
+}
+
 /// Reads a timeline file: an OpenFace CSV (by a `.csv` extension or a first line starting
 /// `frame`, its presence columns read by `presence`, `TENSION_PRESENCE_GATES` or
 /// `TENSION_PRESENCE_IGNORE`) or the facs JSON timeline. Letter intensities use the default scale.
@@ -66,15 +83,8 @@ pub unsafe extern "C" fn tension_timeline_load(
         let path = unsafe { ptr::read_str(path, "path") }?;
         let presence = self::presence(presence)?;
         let timeline = facs::load_timeline_with(Path::new(path), &IntensityScale::default(), presence)?;
-        // SAFETY: checked at the start.
-        unsafe {
-            ptr::give(
-                out,
-                TensionTimeline {
-                    inner: Arc::new(timeline),
-                },
-            )
-        };
+        // SAFETY: `out` was checked writable at the start.
+        unsafe { give_timeline(out, timeline) };
         Ok(())
     })
 }
@@ -96,15 +106,8 @@ pub unsafe extern "C" fn tension_timeline_from_json(
         // SAFETY: a NUL-terminated string, as the caller guarantees.
         let json = unsafe { ptr::read_str(json, "json") }?;
         let timeline = Timeline::from_json_str(json)?;
-        // SAFETY: checked at the start.
-        unsafe {
-            ptr::give(
-                out,
-                TensionTimeline {
-                    inner: Arc::new(timeline),
-                },
-            )
-        };
+        // SAFETY: `out` was checked writable at the start.
+        unsafe { give_timeline(out, timeline) };
         Ok(())
     })
 }
@@ -130,15 +133,8 @@ pub unsafe extern "C" fn tension_timeline_from_openface_csv(
         let presence = self::presence(presence)?;
         let recording = OpenFaceRecording::from_csv_str(csv)?;
         let timeline = recording.to_timeline_with(&IntensityScale::default(), presence);
-        // SAFETY: checked at the start.
-        unsafe {
-            ptr::give(
-                out,
-                TensionTimeline {
-                    inner: Arc::new(timeline),
-                },
-            )
-        };
+        // SAFETY: `out` was checked writable at the start.
+        unsafe { give_timeline(out, timeline) };
         Ok(())
     })
 }
