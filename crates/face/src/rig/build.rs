@@ -54,6 +54,10 @@ pub struct RigConfig {
     /// Reach of the commissure around the segment from the outer (L48/L54) to the inner (L60/L64)
     /// mouth corner, cm at the reference scale.
     pub commissure_reach_cm: f32,
+    /// Shape stiffness (resting tension) of the commissure's skin: the modiolus, where eight or
+    /// nine muscles knot together under the corner, moves as one compact mass, so the skin over it
+    /// resists displacement that varies across it more than the open skin does.
+    pub commissure_shape: f32,
     /// The share of its depth that the tissue under the skin keeps however hard it is squeezed: the
     /// floor a skin point cannot pass lies this far above the bone.
     pub tissue_min_thickness: f32,
@@ -64,7 +68,7 @@ impl Default for RigConfig {
         Self {
             skin: SpringLaw::new(0.5, 1.6, 0.35).with_shape(0.5),
             bending: SpringLaw::new(0.3, 1.6, 1.0),
-            lid_skin: SpringLaw::new(0.25, 2.5, 0.1).with_shape(0.5),
+            lid_skin: SpringLaw::new(0.25, 2.5, 0.1).with_shape(1.5),
             muscle_head: SpringLaw::new(30.0, 1.5, 0.3),
             tissue_shear: 0.5,
             tissue_normal: 6.0,
@@ -75,6 +79,7 @@ impl Default for RigConfig {
             lid_reach_cm: [1.0, 0.6],
             commissure_limit_stretch: 4.0,
             commissure_reach_cm: 0.6,
+            commissure_shape: 4.0,
             tissue_min_thickness: 0.8,
         }
     }
@@ -99,6 +104,7 @@ impl RigConfig {
         "lid_reach_lower",
         "commissure_limit",
         "commissure_reach",
+        "commissure_shape",
         "tissue_min_thickness",
         "skin_shape",
         "lid_shape",
@@ -127,6 +133,7 @@ impl RigConfig {
             "lid_reach_lower" => self.lid_reach_cm[1] = value,
             "commissure_limit" if value > 1.0 => self.commissure_limit_stretch = value,
             "commissure_reach" => self.commissure_reach_cm = value,
+            "commissure_shape" => self.commissure_shape = value,
             "tissue_min_thickness" if value < 1.0 => self.tissue_min_thickness = value,
             "skin_shape" => self.skin.shape = value,
             "lid_shape" => self.lid_skin.shape = value,
@@ -364,7 +371,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     let lid_law = b.add_law(cfg.lid_skin)?;
     let corner_law = b.add_law(
         SpringLaw::new(cfg.skin.stiffness, cfg.commissure_limit_stretch, cfg.skin.compression)
-            .with_shape(cfg.skin.shape),
+            .with_shape(cfg.commissure_shape),
     )?;
     let corner_bend_law = b.add_law(SpringLaw::new(
         cfg.bending.stiffness,
@@ -778,6 +785,20 @@ impl Surface<'_> {
     }
 }
 
+/// The narrowest insertion, in mesh edges at the insertion vertex (its reach, where the heads'
+/// weight reaches zero): with the smooth weight profile the heads' pull then falls off over about
+/// two rings of vertices.
+const MIN_INSERTION_EDGES: f32 = 2.5;
+
+/// Mean length of the mesh edges at vertex `v`.
+fn mean_edge(pos: &[Vec3], ring: &[Vec<u32>], v: usize) -> f32 {
+    let r = &ring[v];
+    if r.is_empty() {
+        return 0.0;
+    }
+    r.iter().map(|&u| (pos[u as usize] - pos[v]).length()).sum::<f32>() / r.len() as f32
+}
+
 /// Weight of a head at distance `d` from its fiber's insertion, reach `r`: 1 at the insertion,
 /// falling smoothly (with zero slope at both ends) to 0 at `r`.
 fn head_weight(d: f32, r: f32) -> f32 {
@@ -798,12 +819,16 @@ fn build_entry(
     jaw_points: &mut Vec<u32>,
 ) -> Result<(Vec<Fiber>, Vec<Vec<f32>>), RigError> {
     let no_surface = || RigError::Hint(format!("{}: no front-facing skin under the muscle", e.muscle.name()));
-    let reach = e.head_radius_cm * s * cfg.head_falloff;
+    let anatomical_reach = e.head_radius_cm * s * cfg.head_falloff;
     let (pos, nrm) = (surf.pos, surf.nrm);
     let mut fibers = Vec::new();
     let mut head_k = Vec::new();
     let mut add_fiber = |b: &mut NetBuilder, skin_at: Vec3, anchor: u32| -> Result<(), RigError> {
         let v = surface_vertex(pos, nrm, surf.eligible, skin_at).ok_or_else(no_surface)? as usize;
+        // An insertion is a patch of skin, not a point: on a coarse mesh it spans at least
+        // `MIN_INSERTION_EDGES` of the mesh's edges at the insertion, so the pull is spread over
+        // rings of vertices the mesh can bend smoothly (a point load shows as a one-vertex spike).
+        let reach = anatomical_reach.max(MIN_INSERTION_EDGES * mean_edge(pos, surf.ring, v));
         let mut heads = Vec::new();
         let mut ks = Vec::new();
         // Heads spread along the skin (not across the mouth or an eye to the other lip).
