@@ -135,7 +135,7 @@ impl Grid {
         }
         knots.push(PI);
         knots.sort_by(f32::total_cmp);
-        let density = |t: f32| 1.0 + 3.0 * (1.0 - ((t - 0.7) / 0.8).clamp(0.0, 1.0));
+        let density = |t: f32| 1.0 + 4.0 * (1.0 - ((t - 0.7) / 0.8).clamp(0.0, 1.0));
         let (positive, starts, column_counts) = distribute(
             &knots,
             |a, b| (b - a) * 0.5 * (density(a) + density(b)),
@@ -180,7 +180,7 @@ impl Grid {
         let bottom_len = meridian(&sample(&Row::Bottom));
         let band_len = l.band_high - l.band_low;
         let top_len = meridian(&sample(&|t| Row::Top(t * FRAC_PI_2)));
-        let band_density = 3.0;
+        let band_density = 4.0;
         let weight = bottom_len + band_density * band_len + top_len;
         let n_bottom = reference.map_or(
             ((row_count as f32 * bottom_len / weight).round() as usize).max(4),
