@@ -373,9 +373,17 @@ impl Builder {
         // Jaw line: the outermost forward-facing vertex along 17 directions round the face.
         let centre = Vec2::new(0.0, 0.35 * l.menton_y);
         let beta = 0.2f32;
-        // The chin (8) first: the rest of the line stays above it.
-        let mut chin_y = f32::NEG_INFINITY;
-        for k in std::iter::once(8).chain((0..17).filter(|&k| k != 8)) {
+        // The chin (8) first, then outwards on both sides: each point stays above its neighbour
+        // nearer the chin, so the line climbs from the chin to the ears (a fine mesh offers
+        // vertices under the jaw that would otherwise score as outermost).
+        let mut line_y = [f32::NEG_INFINITY; 17];
+        let order = std::iter::once(8).chain((1..=8).flat_map(|d| [8 - d, 8 + d]));
+        for k in order {
+            let inner_y = match k {
+                8 => f32::NEG_INFINITY,
+                k if k < 8 => line_y[k + 1],
+                k => line_y[k - 1],
+            };
             let alpha = PI - beta + k as f32 * (PI + 2.0 * beta) / 16.0;
             let dir = Vec2::new(alpha.cos(), alpha.sin());
             let mut best = (f32::NEG_INFINITY, 0u32);
@@ -390,7 +398,7 @@ impl Builder {
                 if !turned
                     || p.y < l.menton_y - 0.5
                     || p.y > 1.0
-                    || (k != 8 && p.y < chin_y + 0.1)
+                    || (k != 8 && p.y < inner_y + 0.1)
                     || self.base.head_distance(*p) > 0.4
                 {
                     continue;
@@ -402,9 +410,7 @@ impl Builder {
                 }
             }
             ids[k] = best.1;
-            if k == 8 {
-                chin_y = mesh.positions[best.1 as usize].y;
-            }
+            line_y[k] = mesh.positions[best.1 as usize].y;
         }
 
         // Brows: along the brow line, right outer end to inner end, then left inner to outer.

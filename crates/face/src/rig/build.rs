@@ -66,7 +66,7 @@ pub struct RigConfig {
 impl Default for RigConfig {
     fn default() -> Self {
         Self {
-            skin: SpringLaw::new(0.5, 1.6, 0.35).with_shape(0.5),
+            skin: SpringLaw::new(0.5, 1.6, 0.35).with_shape(1.0),
             bending: SpringLaw::new(0.3, 1.6, 1.0),
             lid_skin: SpringLaw::new(0.25, 2.5, 0.1).with_shape(1.5),
             muscle_head: SpringLaw::new(30.0, 1.5, 0.3),
@@ -74,11 +74,11 @@ impl Default for RigConfig {
             tissue_normal: 6.0,
             tissue_limit_stretch: 40.0,
             jaw_tissue_factor: 2.0,
-            force_scale: 11.5,
+            force_scale: 15.0,
             head_falloff: 1.75,
             lid_reach_cm: [1.0, 0.6],
             commissure_limit_stretch: 4.0,
-            commissure_reach_cm: 0.6,
+            commissure_reach_cm: 0.75,
             commissure_shape: 4.0,
             tissue_min_thickness: 0.8,
         }
@@ -968,6 +968,10 @@ const ATTACH_MIN: f32 = 0.02;
 const TISSUE_BINS: usize = 8;
 const HEAD_BINS: usize = 4;
 
+/// Share of the eye's width (corner to corner) over which a lid margin's closing fades out
+/// towards each corner.
+const CANTHAL_TAPER: f32 = 0.15;
+
 /// A margin vertex before its body exists.
 struct MarginVertex {
     eye: usize,
@@ -1010,8 +1014,18 @@ fn lid_margins(pos: &[Vec3], lids: &Option<[crate::EyeLids; 2]>, centres: &[Vec3
         };
         let mut eye_out = Vec::new();
         for (lower, margin, other) in [(false, &eye.upper, &eye.lower), (true, &eye.lower, &eye.upper)] {
+            let (Some(&first), Some(&last)) = (margin.first(), margin.last()) else {
+                continue;
+            };
+            let (c0, c1) = (pos[first as usize], pos[last as usize]);
+            let width = (c1 - c0).length();
             for v in inner(margin) {
                 let p = pos[v as usize];
+                // The canthal tendons hold the corners: within `CANTHAL_TAPER` of the eye's width
+                // from a corner a margin closes less and less, so it meets the fixed corner
+                // smoothly instead of shearing the tiny triangles there.
+                let to_corner = (p - c0).length().min((p - c1).length());
+                let taper = smoothstep(0.0, CANTHAL_TAPER * width, to_corner);
                 let Some(q) = at(other, p.x) else { continue };
                 // Where the margins meet: 85 % of the way down from the upper one.
                 let meet = if lower { q.lerp(p, 0.85) } else { p.lerp(q, 0.85) };
@@ -1026,14 +1040,14 @@ fn lid_margins(pos: &[Vec3], lids: &Option<[crate::EyeLids; 2]>, centres: &[Vec3
                 let centre = glam::Vec2::new(c.y, c.z);
                 let pivot = mid + dir * (centre - mid).dot(dir);
                 let (a, b) = (start - pivot, target - pivot);
-                let close = (a.x * b.y - a.y * b.x).atan2(a.dot(b));
+                let close = taper * (a.x * b.y - a.y * b.x).atan2(a.dot(b));
                 eye_out.push(MarginVertex {
                     eye: e,
                     lower,
                     vertex: v,
                     pivot: Vec3::new(c.x, pivot.x, pivot.y),
                     close_rad: close,
-                    travel_cm: chord.length(),
+                    travel_cm: taper * chord.length(),
                     profile: 0.0,
                 });
             }
