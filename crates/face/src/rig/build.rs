@@ -788,7 +788,7 @@ impl Surface<'_> {
 /// The narrowest insertion, in mesh edges at the insertion vertex (its reach, where the heads'
 /// weight reaches zero): with the smooth weight profile the heads' pull then falls off over about
 /// two rings of vertices.
-const MIN_INSERTION_EDGES: f32 = 2.5;
+const MIN_INSERTION_EDGES: f32 = 2.0;
 
 /// Mean length of the mesh edges at vertex `v`.
 fn mean_edge(pos: &[Vec3], ring: &[Vec<u32>], v: usize) -> f32 {

@@ -507,6 +507,11 @@ impl Solver {
     /// One relaxation sweep with Chebyshev weight `omega` (1 for none). On a non-finite result the
     /// state is left as it was.
     pub fn sweep_with(&mut self, omega: f32, sweep_no: u32) -> Result<SweepStats, SolveError> {
+        self.sweep_scaled(omega, 1.0, sweep_no)
+    }
+
+    /// [`Solver::sweep_with`] with every move scaled by `gamma_scale` (times the configured `gamma`).
+    fn sweep_scaled(&mut self, omega: f32, gamma_scale: f32, sweep_no: u32) -> Result<SweepStats, SolveError> {
         if self.config.backend == Backend::Gpu {
             #[cfg(feature = "gpu")]
             return gpu::sweep_with(self, omega, sweep_no);
@@ -531,7 +536,7 @@ impl Solver {
             prev: &self.prev,
             ext: &self.ext,
             floors: &self.floors,
-            gamma: self.config.gamma,
+            gamma: self.config.gamma * gamma_scale,
             omega,
         };
         let stats = match self.config.backend {
@@ -584,7 +589,7 @@ impl Solver {
         };
         for sweep in 0..max_sweeps {
             let (omega, accelerating) = schedule.plan();
-            let stats = self.sweep_with(omega, sweep)?;
+            let stats = self.sweep_scaled(omega, schedule.gamma_scale(), sweep)?;
             let observed = Observed {
                 residual_max: stats.residual_max,
                 residual_sq: stats.residual_sq,

@@ -17,6 +17,22 @@ pub(crate) const RESTART_GROWTH: f32 = 2.0;
 /// while also larger than the mean arc rest length.
 pub(crate) const DIVERGED_GROWTH: f32 = 1.0e4;
 
+/// Each time a plain (unaccelerated) solve stalls for another [`STALL_SWEEPS`], its moves are scaled
+/// by this factor: a damped Jacobi step breaks the two-sweep cycle that plain Jacobi can fall into
+/// where a muscle holds an arc at its limit (both ends correct the whole overstretch, the arc drops
+/// below its limit, the pull carries it past again), so the solve settles at the same fixed point.
+pub(crate) const STALL_DAMPING: f32 = 0.5;
+/// While plain sweeps stall, progress is any improvement of the best residual below this share
+/// of it: a slow solve still gains this much in [`STALL_SWEEPS`], a cycle does not.
+const PLAIN_PROGRESS: f32 = 0.999;
+/// Damping is for cycles whose residual is at least this share of the mean arc rest length: the
+/// cycle at an arc's limit moves its ends by about the stretch guard's creep (2 % of a rest length),
+/// while a plain solve that wanders slowly near a tight tolerance stays far below it (there, smaller
+/// moves only slow it down).
+const CYCLE_FLOOR: f32 = 5.0e-3;
+/// The smallest move scale damping reaches.
+const MIN_DAMPING: f32 = 0.125;
+
 /// The smallest and largest spectral radius an estimate may give.
 const RHO_RANGE: (f32, f32) = (0.5, 0.9995);
 
@@ -58,6 +74,12 @@ pub(crate) struct Schedule {
     pub(crate) last_residual: f32,
     pub(crate) best: f32,
     pub(crate) since_best: u32,
+    /// Sweeps since the best residual last fell below [`PLAIN_PROGRESS`] of itself while already
+    /// plain (acceleration stalled), and that best.
+    plain_since_best: u32,
+    plain_best: f32,
+    /// Scale of every move (1 until plain sweeps stall too).
+    damping: f32,
     tol_cm: f32,
     mean: f32,
 }
@@ -80,6 +102,9 @@ impl Schedule {
             last_residual: f32::INFINITY,
             best: f32::INFINITY,
             since_best: 0,
+            plain_since_best: 0,
+            plain_best: f32::INFINITY,
+            damping: 1.0,
             tol_cm: config.tolerance * mean_rest_len,
             mean: mean_rest_len,
         }
@@ -99,6 +124,12 @@ impl Schedule {
             self.omega = 1.0;
         }
         (self.omega, accelerating)
+    }
+
+    /// The scale of the next sweep's moves (multiplies the solver's `gamma`): 1 unless plain sweeps
+    /// have stalled (see [`STALL_DAMPING`]).
+    pub(crate) fn gamma_scale(&self) -> f32 {
+        self.damping
     }
 
     /// Whether the spectral radius is estimated from this sweep's record (so the next sweep's weight
@@ -133,9 +164,22 @@ impl Schedule {
         if r < IMPROVEMENT * self.best {
             self.best = r;
             self.since_best = 0;
+            self.plain_since_best = 0;
+            self.plain_best = r;
         } else if self.since_best < STALL_SWEEPS {
             self.since_best += 1;
             reset |= self.since_best == STALL_SWEEPS;
+        } else if r < PLAIN_PROGRESS * self.plain_best {
+            // Plain, and slowly getting there.
+            self.plain_best = r;
+            self.plain_since_best = 0;
+        } else if r > CYCLE_FLOOR * self.mean {
+            // Plain sweeps make no progress at all, far above rounding: a cycle, so damp the moves.
+            self.plain_since_best += 1;
+            if self.plain_since_best >= STALL_SWEEPS && self.damping > MIN_DAMPING {
+                self.damping *= STALL_DAMPING;
+                self.plain_since_best = 0;
+            }
         }
         let norm = s.residual_sq.sqrt();
         if self.estimates_rho(accelerating) && self.last_norm > 0.0 {
@@ -152,5 +196,54 @@ impl Schedule {
         self.last_norm = norm;
         self.last_residual = r;
         if reset { Step::ResetPrev } else { Step::Continue }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn run(s: &mut Schedule, residuals: impl Iterator<Item = f32>) {
+        let mut report = SolveReport {
+            converged: false,
+            sweeps: 0,
+            residual: f32::INFINITY,
+            largest_move_cm: 0.0,
+        };
+        for (sweep, r) in residuals.enumerate() {
+            let (_, accelerating) = s.plan();
+            let seen = Observed {
+                residual_max: r,
+                residual_sq: f64::from(r * r),
+                move_max: 0.9 * r,
+            };
+            assert!(matches!(
+                s.observe(sweep as u32, seen, accelerating, &mut report),
+                Step::Continue | Step::ResetPrev
+            ));
+        }
+    }
+
+    #[test]
+    fn a_solve_whose_plain_sweeps_stall_too_is_damped() {
+        let config = SolverConfig::default();
+        // A residual that stays where it is (a two-sweep cycle): acceleration goes off after
+        // STALL_SWEEPS, and after as many plain sweeps more the moves are halved, then halved again.
+        let mut s = Schedule::new(&config, 1.0);
+        run(&mut s, std::iter::repeat_n(0.03, 2 * STALL_SWEEPS as usize + 1));
+        assert_eq!(s.gamma_scale(), STALL_DAMPING);
+        run(&mut s, std::iter::repeat_n(0.03, STALL_SWEEPS as usize));
+        assert_eq!(s.gamma_scale(), STALL_DAMPING * STALL_DAMPING);
+        // Damping has a floor.
+        run(&mut s, std::iter::repeat_n(0.03, 10 * STALL_SWEEPS as usize));
+        assert_eq!(s.gamma_scale(), MIN_DAMPING);
+    }
+
+    #[test]
+    fn a_solve_that_keeps_improving_is_never_damped() {
+        let config = SolverConfig::default();
+        let mut s = Schedule::new(&config, 1.0);
+        run(&mut s, (0..3 * STALL_SWEEPS).map(|k| 0.03 * 0.998f32.powi(k as i32)));
+        assert_eq!(s.gamma_scale(), 1.0);
     }
 }

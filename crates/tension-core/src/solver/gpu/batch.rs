@@ -32,13 +32,22 @@ fn control(sched: &Schedule) -> Control {
     }
 }
 
-fn params_for(solver: &Solver, b: &NetBuffers, slot: usize, omega: f32, accelerating: bool, first: bool) -> Params {
+#[allow(clippy::too_many_arguments)]
+fn params_for(
+    solver: &Solver,
+    b: &NetBuffers,
+    slot: usize,
+    omega: f32,
+    gamma_scale: f32,
+    accelerating: bool,
+    first: bool,
+) -> Params {
     Params {
         point_count: b.n as u32,
         slice_count: b.slice_count,
         forced_count: b.forced_count,
         partial_count: b.partial_count,
-        gamma: solver.config.gamma,
+        gamma: solver.config.gamma * gamma_scale,
         omega,
         tol_cm: solver.config.tolerance * solver.net.mean_rest_len,
         mean_rest_len: solver.net.mean_rest_len,
@@ -74,7 +83,7 @@ pub(crate) fn sweep_with(solver: &mut Solver, omega: f32, sweep_no: u32) -> Resu
 fn sweep_on(solver: &mut Solver, b: &mut NetBuffers, omega: f32, sweep_no: u32) -> Result<SweepStats, SolveError> {
     let mut encoder = b.gpu.shared.device.create_command_encoder(&Default::default());
     b.sync(solver, true, &mut encoder);
-    let mut p = params_for(solver, b, 0, omega, false, true);
+    let mut p = params_for(solver, b, 0, omega, 1.0, false, true);
     // A lone sweep is never converged or diverging: only non-finite values halt it.
     p.tol_cm = -1.0;
     p.mean_rest_len = f32::MAX;
@@ -130,7 +139,17 @@ fn solve_on(solver: &mut Solver, b: &mut NetBuffers, max_sweeps: u32) -> Result<
         while params.len() < batch && sweep + (params.len() as u32) < max_sweeps {
             let (omega, acc) = plan.plan();
             let first = sweep == 0 && params.is_empty();
-            params.push(params_for(solver, b, params.len(), omega, acc, first));
+            // The move scale is the schedule's at the batch's start: damping that begins inside a
+            // batch (the GPU does not halt on it) takes effect from the next one.
+            params.push(params_for(
+                solver,
+                b,
+                params.len(),
+                omega,
+                plan.gamma_scale(),
+                acc,
+                first,
+            ));
             let ends = plan.estimates_rho(acc);
             plan.since_restart += 1;
             if ends {
