@@ -148,7 +148,7 @@ impl std::str::FromStr for FaceStyle {
 pub struct EyeAsset {
     /// The eyeball mesh at rest, looking ahead.
     pub mesh: Mesh,
-    /// Per-vertex display RGB in 0..1 (sclera, iris, pupil), or `None`.
+    /// Per-vertex linear RGB in 0..1 (sclera, iris, pupil), or `None`.
     pub colors: Option<Vec<[f32; 3]>>,
     /// The centre it rotates about with the eye AUs (61-66).
     pub centre: Vec3,
@@ -157,7 +157,7 @@ pub struct EyeAsset {
 /// What a head brings for drawing beyond its skin: vertex colours and eyeballs.
 #[derive(Clone, Debug, Default)]
 pub struct FaceAssets {
-    /// Per-vertex skin colours (display RGB, 0..1), or `None` for the renderer's skin tone.
+    /// Per-vertex skin colours (linear RGB, 0..1, as glTF's `COLOR_0`), or `None` for the renderer's skin tone.
     pub colors: Option<Vec<[f32; 3]>>,
     /// The eyeballs, [right, left] for the generated head; none for most imported heads.
     pub eyes: Vec<EyeAsset>,

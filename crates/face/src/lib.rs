@@ -8,6 +8,7 @@
 //! # Ok::<(), face::HeadError>(())
 //! ```
 
+pub mod color;
 pub mod error;
 pub mod export;
 pub mod fidelity;
@@ -15,15 +16,16 @@ mod head;
 pub mod import;
 mod landmarks;
 mod mesh;
+pub mod parts;
 pub mod rig;
 
 pub use error::{ExportError, HeadError, ImportError, LandmarkError, Place};
 pub use export::{save_obj, write_obj};
 pub use head::{
-    EyeLids, EyeRegion, Eyeball, GeneratedHead, HeadParams, JawHinge, LipContours, MAX_RESOLUTION, MIN_RESOLUTION,
-    Region, generate_head,
+    Carrier, EyeLids, EyeRegion, Eyeball, GeneratedHead, HeadParams, JawHinge, LipContours, MAX_RESOLUTION, MIN_RESOLUTION,
+    MouthInterior, MouthPart, Region, generate_head,
 };
-pub use import::{ImportedHead, load_gltf, load_head, load_landmarks_json, load_obj, parse_obj};
+pub use import::{ImportedHead, ImportedPart, load_gltf, load_head, load_landmarks_json, load_obj, parse_obj};
 pub use landmarks::Landmarks68;
 pub use mesh::{Aabb, Mesh, compute_normals};
 pub use rig::{Face, FaceFrame, MuscleLayout, RigConfig, RigError, RigInput};

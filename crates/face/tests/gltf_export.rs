@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use face::export::gltf::{
-    GltfExportError, GltfScene, MorphTarget, WeightsAnimation, glb_bytes, save, save_glb, save_gltf, write_glb,
+    ExtraMesh, GltfExportError, GltfScene, MorphTarget, WeightsAnimation, glb_bytes, save, save_glb, save_gltf, write_glb,
 };
 use face::{HeadParams, Landmarks68, Mesh, compute_normals, generate_head, load_gltf};
 use glam::{Vec2, Vec3};
@@ -128,7 +128,7 @@ fn glb_reads_back_with_targets_animation_colours_and_landmarks() {
     let animation = animation();
     let colors = colors(&mesh);
     let eye = eye();
-    let extra = [("eye_right", &eye, None)];
+    let extra = [ExtraMesh::new("eye_right", &eye, None)];
     let scene = GltfScene {
         mesh: &mesh,
         colors: Some(&colors),
@@ -381,7 +381,7 @@ fn khronos_validator_finds_no_errors() {
     let animation = animation();
     let colors = colors(&mesh);
     let eye = eye();
-    let extra = [("eye_right", &eye, None)];
+    let extra = [ExtraMesh::new("eye_right", &eye, None)];
     let scene = GltfScene {
         mesh: &mesh,
         colors: Some(&colors),
@@ -414,8 +414,8 @@ fn khronos_validator_finds_no_errors() {
     };
     let [right, left] = &head.eyes;
     let eyes = [
-        ("eye_right", &right.mesh, Some(&right.colors[..])),
-        ("eye_left", &left.mesh, Some(&left.colors[..])),
+        ExtraMesh::new("eye_right", &right.mesh, Some(&right.colors[..])),
+        ExtraMesh::new("eye_left", &left.mesh, Some(&left.colors[..])),
     ];
     let targets = [jaw];
     let scene = GltfScene {
@@ -662,7 +662,7 @@ fn bad_input_is_a_typed_error_and_writes_nothing() {
 
     let mut eye_nan = eye();
     eye_nan.normals[1] = Vec3::splat(f32::NAN);
-    let extra = [("eye_left", &eye_nan, None)];
+    let extra = [ExtraMesh::new("eye_left", &eye_nan, None)];
     assert_rejected(
         &GltfScene {
             extra_meshes: &extra,

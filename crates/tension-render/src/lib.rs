@@ -20,6 +20,7 @@
 mod bounds;
 mod buffers;
 pub mod camera;
+mod color;
 mod context;
 mod error;
 mod gpu_types;
@@ -31,6 +32,7 @@ mod scene;
 
 pub use bounds::Bounds;
 pub use camera::{Camera, DEFAULT_FOV_Y_DEG, Projection};
+pub use color::{linear_to_srgb, srgb_to_linear};
 pub use error::RenderError;
 pub use normals::compute_vertex_normals;
 pub use pick::{PickHit, Ray, pick_triangle};

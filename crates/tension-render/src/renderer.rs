@@ -20,8 +20,9 @@ use crate::normals::compute_vertex_normals;
 use crate::png::save_png_atomic;
 use crate::scene::{DEFAULT_SKIN, LineGeometry, Scene, Style};
 
-/// The colour target's format: display RGB stored as is (no sRGB conversion), so a colour
-/// `[1.0, 0.0, 0.0]` reads back as `(255, 0, 0)`.
+/// The colour target's format: display (sRGB-encoded) values stored as they are. Lines, dots and
+/// the background are given in display RGB and written unchanged, so `[1.0, 0.0, 0.0]` reads back
+/// as `(255, 0, 0)`; meshes are lit in linear RGB and encoded to sRGB by their shader.
 const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 

@@ -7,8 +7,8 @@ use glam::Vec3;
 use crate::bounds::Bounds;
 use crate::error::RenderError;
 
-/// Skin colour used for mesh vertices without colours (display RGB, 0..1).
-pub const DEFAULT_SKIN: [f32; 3] = [0.86, 0.67, 0.56];
+/// Skin colour used for mesh vertices without colours (linear RGB, 0..1; sRGB 0.86, 0.67, 0.56).
+pub const DEFAULT_SKIN: [f32; 3] = [0.712, 0.406, 0.274];
 
 /// A triangle mesh: skin, an eyeball, teeth. Normals are recomputed every frame (area-weighted)
 /// when `normals` is `None`; vertices without `colors` get [`DEFAULT_SKIN`].
@@ -18,7 +18,8 @@ pub struct MeshInput<'a> {
     pub positions: &'a [Vec3],
     /// Per-vertex normals (any length > 0; normalised in the shader), or `None` to compute them.
     pub normals: Option<&'a [Vec3]>,
-    /// Per-vertex display RGB in 0..1 (lips, brows, eyes), or `None` for skin.
+    /// Per-vertex linear RGB in 0..1 (lips, brows, eyes), or `None` for skin; lit in linear
+    /// light and encoded to sRGB in the image.
     pub colors: Option<&'a [[f32; 3]]>,
     /// Triangles as indices into `positions`. Either winding; both sides are lit.
     pub triangles: &'a [[u32; 3]],

@@ -33,7 +33,7 @@ use serde_json::{Map, Value, json};
 use thiserror::Error;
 
 use super::obj::save_atomically;
-use crate::error::ExportError;
+use crate::error::{ExportError, clip};
 use crate::landmarks::Landmarks68;
 use crate::mesh::{Mesh, compute_normals};
 
@@ -60,8 +60,34 @@ pub struct WeightsAnimation {
     pub weights: Vec<Vec<f32>>,
 }
 
-/// A further static mesh: `(name, mesh, linear RGB colours in 0..=1, one per vertex)`.
-pub type ExtraMesh<'a> = (&'a str, &'a Mesh, Option<&'a [[f32; 3]]>);
+/// A further mesh with its own node (eyeballs, teeth, tongue, mouth cavity), with morph targets
+/// of its own and, when the scene has an animation, their weights per key.
+#[derive(Debug, Clone, Copy)]
+pub struct ExtraMesh<'a> {
+    /// The node's and mesh's name.
+    pub name: &'a str,
+    /// The mesh at rest (cm).
+    pub mesh: &'a Mesh,
+    /// Linear RGB colours in 0..=1, one per vertex (`COLOR_0`).
+    pub colors: Option<&'a [[f32; 3]]>,
+    /// Its morph targets (absolute positions, one per vertex of `mesh`).
+    pub targets: &'a [MorphTarget],
+    /// Per key of the scene's animation, one weight per target; `None` leaves the mesh still.
+    pub weights: Option<&'a [Vec<f32>]>,
+}
+
+impl<'a> ExtraMesh<'a> {
+    /// A still mesh without targets.
+    pub fn new(name: &'a str, mesh: &'a Mesh, colors: Option<&'a [[f32; 3]]>) -> Self {
+        ExtraMesh {
+            name,
+            mesh,
+            colors,
+            targets: &[],
+            weights: None,
+        }
+    }
+}
 
 /// Everything one glTF file holds; borrowed, so writing copies nothing the caller keeps.
 #[derive(Debug, Clone, Copy)]
@@ -74,7 +100,7 @@ pub struct GltfScene<'a> {
     pub targets: &'a [MorphTarget],
     /// An animation of the targets' weights; needs at least one target.
     pub animation: Option<&'a WeightsAnimation>,
-    /// Further static meshes, each with its own node: `(name, mesh, colours)`, e.g. the eyeballs.
+    /// Further meshes, each with its own node, e.g. the eyeballs.
     pub extra_meshes: &'a [ExtraMesh<'a>],
     /// The 68 landmarks as skin vertex ids, stored in mesh 0's `extras.landmarks68`.
     pub landmarks68: Option<Landmarks68>,
@@ -247,6 +273,14 @@ pub enum GltfExportError {
         /// The morph target.
         target: usize,
     },
+    /// An extra mesh's target or weights do not fit it.
+    #[error("mesh `{mesh}`: {message}")]
+    ExtraMeshMorph {
+        /// The extra mesh's name.
+        mesh: String,
+        /// What does not fit.
+        message: String,
+    },
     /// A landmark names a vertex the skin does not have.
     #[error("landmarks68[{landmark}] = vertex {vertex}, but the mesh has {vertex_count} vertices")]
     LandmarkOutOfRange {
@@ -380,23 +414,7 @@ fn build(scene: &GltfScene) -> Result<(Value, Vec<u8>), GltfExportError> {
     // The skin, with its morph targets.
     let mut skin = primitive(&mut bin, &mut materials, scene.mesh, scene.colors, true);
     if !scene.targets.is_empty() {
-        let base_normals = area_normals(&scene.mesh.positions, &scene.mesh.triangles);
-        let mut target_normals = vec![Vec3::Z; scene.mesh.vertex_count()];
-        let mut targets = Vec::with_capacity(scene.targets.len());
-        for target in scene.targets {
-            let deltas: Vec<Vec3> = target
-                .positions
-                .iter()
-                .zip(&scene.mesh.positions)
-                .map(|(t, b)| (*t - *b) * METRES_PER_CM)
-                .collect();
-            compute_normals(&target.positions, &scene.mesh.triangles, &mut target_normals);
-            let normal_deltas: Vec<Vec3> = target_normals.iter().zip(&base_normals).map(|(t, b)| *t - *b).collect();
-            let position = bin.vec3(&deltas, Some(ARRAY_BUFFER));
-            let normal = bin.vec3(&normal_deltas, Some(ARRAY_BUFFER));
-            targets.push(json!({ "POSITION": position, "NORMAL": normal }));
-        }
-        skin["targets"] = Value::Array(targets);
+        skin["targets"] = morph_targets(&mut bin, scene.mesh, scene.targets);
     }
     let mut head = json!({ "name": HEAD_NAME, "primitives": [skin] });
     let mut extras = Map::new();
@@ -414,10 +432,18 @@ fn build(scene: &GltfScene) -> Result<(Value, Vec<u8>), GltfExportError> {
     meshes.push(head);
     nodes.push(json!({ "name": HEAD_NAME, "mesh": 0 }));
 
-    for &(name, mesh, colors) in scene.extra_meshes {
-        let extra = primitive(&mut bin, &mut materials, mesh, colors, false);
-        nodes.push(json!({ "name": name, "mesh": meshes.len() }));
-        meshes.push(json!({ "name": name, "primitives": [extra] }));
+    for extra in scene.extra_meshes {
+        let mut part = primitive(&mut bin, &mut materials, extra.mesh, extra.colors, false);
+        let mut mesh = json!({ "name": extra.name });
+        if !extra.targets.is_empty() {
+            part["targets"] = morph_targets(&mut bin, extra.mesh, extra.targets);
+            mesh["weights"] = json!(vec![0.0f32; extra.targets.len()]);
+            let names: Vec<&str> = extra.targets.iter().map(|t| t.name.as_str()).collect();
+            mesh["extras"] = json!({ "targetNames": names });
+        }
+        mesh["primitives"] = json!([part]);
+        nodes.push(json!({ "name": extra.name, "mesh": meshes.len() }));
+        meshes.push(mesh);
     }
 
     let mut document = json!({
@@ -431,12 +457,26 @@ fn build(scene: &GltfScene) -> Result<(Value, Vec<u8>), GltfExportError> {
 
     if let Some(animation) = scene.animation {
         let input = bin.floats(&animation.times_s, "SCALAR", 1, None);
-        let weights: Vec<f32> = animation.weights.iter().flatten().copied().collect();
-        let output = bin.floats(&weights, "SCALAR", 1, None);
+        let mut samplers = Vec::new();
+        let mut channels = Vec::new();
+        let tracks = std::iter::once((0usize, animation.weights.as_slice())).chain(
+            scene
+                .extra_meshes
+                .iter()
+                .enumerate()
+                .filter(|(_, e)| !e.targets.is_empty())
+                .filter_map(|(k, e)| e.weights.map(|w| (k + 1, w))),
+        );
+        for (node, weights) in tracks {
+            let flat: Vec<f32> = weights.iter().flatten().copied().collect();
+            let output = bin.sparse_scalars(&flat);
+            channels.push(json!({ "sampler": samplers.len(), "target": { "node": node, "path": "weights" } }));
+            samplers.push(json!({ "input": input, "output": output, "interpolation": "LINEAR" }));
+        }
         document["animations"] = json!([{
             "name": animation.name,
-            "samplers": [{ "input": input, "output": output, "interpolation": "LINEAR" }],
-            "channels": [{ "sampler": 0, "target": { "node": 0, "path": "weights" } }],
+            "samplers": samplers,
+            "channels": channels,
         }]);
     }
 
@@ -451,6 +491,28 @@ fn build(scene: &GltfScene) -> Result<(Value, Vec<u8>), GltfExportError> {
     document["bufferViews"] = Value::Array(bin.views);
     document["accessors"] = Value::Array(bin.accessors);
     Ok((document, bin.data))
+}
+
+/// The `targets` array of a primitive of `mesh`: per target, sparse `POSITION` deltas (m) and
+/// `NORMAL` deltas over the vertices that change (dense where most do).
+fn morph_targets(bin: &mut Bin, mesh: &Mesh, targets: &[MorphTarget]) -> Value {
+    let base_normals = area_normals(&mesh.positions, &mesh.triangles);
+    let mut target_normals = vec![Vec3::Z; mesh.vertex_count()];
+    let mut out = Vec::with_capacity(targets.len());
+    for target in targets {
+        let deltas: Vec<Vec3> = target
+            .positions
+            .iter()
+            .zip(&mesh.positions)
+            .map(|(t, b)| (*t - *b) * METRES_PER_CM)
+            .collect();
+        compute_normals(&target.positions, &mesh.triangles, &mut target_normals);
+        let normal_deltas: Vec<Vec3> = target_normals.iter().zip(&base_normals).map(|(t, b)| *t - *b).collect();
+        let position = bin.sparse_vec3(&deltas);
+        let normal = bin.sparse_vec3(&normal_deltas);
+        out.push(json!({ "POSITION": position, "NORMAL": normal }));
+    }
+    Value::Array(out)
 }
 
 /// One triangle primitive of `mesh`: attributes, indices and material.
@@ -521,9 +583,10 @@ impl Materials {
             return i;
         }
         let (name, colour, roughness) = match material {
-            Material::Skin => ("skin", [0.80, 0.57, 0.47, 1.0], 0.6),
+            // Linear, as glTF's baseColorFactor is: the renderer's default skin (sRGB 0.86, 0.67, 0.56).
+            Material::Skin => ("skin", [0.712, 0.406, 0.274, 1.0], 0.6),
             Material::VertexColour => ("vertex colour", [1.0, 1.0, 1.0, 1.0], 0.6),
-            Material::Extra => ("extra", [0.9, 0.9, 0.9, 1.0], 0.3),
+            Material::Extra => ("extra", [0.79, 0.79, 0.79, 1.0], 0.3),
         };
         let colour: [f32; 4] = colour;
         let roughness: f32 = roughness;
@@ -591,6 +654,66 @@ impl Bin {
         self.floats(&flat, "VEC3", 3, target)
     }
 
+    /// A `VEC3` float accessor of `values` that stores only the non-zero elements (a sparse
+    /// accessor without a base view, which reads as zeros elsewhere) when they are fewer than
+    /// half; returns its index.
+    fn sparse_vec3(&mut self, values: &[Vec3]) -> usize {
+        let flat: Vec<f32> = values.iter().flat_map(|v| v.to_array()).collect();
+        self.sparse_floats(&flat, "VEC3", 3)
+    }
+
+    /// A `SCALAR` float accessor stored sparse where most values are zero; returns its index.
+    fn sparse_scalars(&mut self, values: &[f32]) -> usize {
+        self.sparse_floats(values, "SCALAR", 1)
+    }
+
+    fn sparse_floats(&mut self, values: &[f32], kind: &str, components: usize) -> usize {
+        let count = values.len() / components;
+        let nonzero: Vec<u32> = values
+            .chunks_exact(components)
+            .enumerate()
+            .filter(|(_, e)| e.iter().any(|&v| v != 0.0))
+            .map(|(i, _)| i as u32)
+            .collect();
+        if count == 0 || 2 * nonzero.len() >= count {
+            return self.floats(values, kind, components, None);
+        }
+        // A sparse accessor needs at least one entry: an all-zero one stores element 0.
+        let indices = if nonzero.is_empty() { vec![0] } else { nonzero };
+        let mut min = vec![0.0f32; components];
+        let mut max = vec![0.0f32; components];
+        let mut picked = Vec::with_capacity(indices.len() * components);
+        for &i in &indices {
+            let element = &values[i as usize * components..(i as usize + 1) * components];
+            for (c, &v) in element.iter().enumerate() {
+                min[c] = min[c].min(v);
+                max[c] = max[c].max(v);
+            }
+            picked.extend_from_slice(element);
+        }
+        let (index_bytes, index_type): (Vec<u8>, u32) = if count <= usize::from(u16::MAX) + 1 {
+            (indices.iter().flat_map(|&i| (i as u16).to_le_bytes()).collect(), UNSIGNED_SHORT)
+        } else {
+            (indices.iter().flat_map(|&i| i.to_le_bytes()).collect(), UNSIGNED_INT)
+        };
+        let index_view = self.view(&index_bytes, None);
+        let value_bytes: Vec<u8> = picked.iter().flat_map(|v| v.to_le_bytes()).collect();
+        let value_view = self.view(&value_bytes, None);
+        self.accessors.push(json!({
+            "componentType": FLOAT,
+            "count": count,
+            "type": kind,
+            "min": min,
+            "max": max,
+            "sparse": {
+                "count": indices.len(),
+                "indices": { "bufferView": index_view, "componentType": index_type },
+                "values": { "bufferView": value_view },
+            },
+        }));
+        self.accessors.len() - 1
+    }
+
     /// The index accessor: `u16` when every id is below 65535, else `u32`; returns its index.
     fn indices(&mut self, triangles: &[[u32; 3]], vertex_count: usize) -> usize {
         let ids = triangles.iter().flatten();
@@ -636,8 +759,9 @@ fn base64(bytes: &[u8]) -> String {
 /// Checks every input the document is built from; the first problem found is returned.
 fn validate(scene: &GltfScene) -> Result<(), GltfExportError> {
     validate_mesh(HEAD_NAME, scene.mesh, scene.colors)?;
-    for &(name, mesh, colors) in scene.extra_meshes {
-        validate_mesh(name, mesh, colors)?;
+    for extra in scene.extra_meshes {
+        validate_mesh(extra.name, extra.mesh, extra.colors)?;
+        validate_extra_morphs(extra, scene.animation)?;
     }
     let base = &scene.mesh.positions;
     for (t, target) in scene.targets.iter().enumerate() {
@@ -673,6 +797,55 @@ fn validate(scene: &GltfScene) -> Result<(), GltfExportError> {
     }
     if let Some(animation) = scene.animation {
         validate_animation(animation, scene.targets.len())?;
+    }
+    Ok(())
+}
+
+/// Checks an extra mesh's targets and weights against it and the scene's animation.
+fn validate_extra_morphs(extra: &ExtraMesh, animation: Option<&WeightsAnimation>) -> Result<(), GltfExportError> {
+    let bad = |message: String| GltfExportError::ExtraMeshMorph {
+        mesh: extra.name.into(),
+        message,
+    };
+    let n = extra.mesh.vertex_count();
+    for (t, target) in extra.targets.iter().enumerate() {
+        if target.positions.len() != n {
+            return Err(bad(format!(
+                "morph target {t} (`{}`) has {} positions for {n} vertices",
+                clip(&target.name),
+                target.positions.len()
+            )));
+        }
+        if let Some(v) = target.positions.iter().position(|p| !p.is_finite()) {
+            return Err(bad(format!(
+                "morph target {t} (`{}`): position of vertex {v} is not finite",
+                clip(&target.name)
+            )));
+        }
+    }
+    if let Some(weights) = extra.weights {
+        let Some(animation) = animation else {
+            return Err(bad("weights are given but the scene has no animation".into()));
+        };
+        if weights.len() != animation.times_s.len() {
+            return Err(bad(format!(
+                "{} weight lists for {} animation keys",
+                weights.len(),
+                animation.times_s.len()
+            )));
+        }
+        for (key, w) in weights.iter().enumerate() {
+            if w.len() != extra.targets.len() {
+                return Err(bad(format!(
+                    "key {key} has {} weights for {} morph targets",
+                    w.len(),
+                    extra.targets.len()
+                )));
+            }
+            if let Some(t) = w.iter().position(|v| !v.is_finite()) {
+                return Err(bad(format!("weight of target {t} at key {key} is not finite")));
+            }
+        }
     }
     Ok(())
 }

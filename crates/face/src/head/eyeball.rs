@@ -33,13 +33,14 @@ pub struct Eyeball {
     pub pupil_radius: f32,
     /// Per-vertex part of the eye.
     pub regions: Vec<EyeRegion>,
-    /// Per-vertex suggested colour, linear RGB.
+    /// Per-vertex suggested colour, linear RGB (designed in sRGB, converted).
     pub colors: Vec<[f32; 3]>,
 }
 
 impl Eyeball {
     /// A sphere at `centre` of `radius` with `rings` latitude rings (>= 8) from the front pole.
     pub(crate) fn new(centre: Vec3, radius: f32, rings: usize, iris_color: [f32; 3]) -> Self {
+        // `iris_color` and the sclera and pupil colours below are sRGB (display) values.
         let rings = rings.max(8);
         let segments = 2 * rings;
         let iris_radius = 0.5 * radius;
@@ -93,7 +94,7 @@ impl Eyeball {
                 (EyeRegion::Sclera, [0.90, 0.88, 0.85])
             };
             regions.push(region);
-            colors.push(color);
+            colors.push(crate::color::srgb_to_linear(color));
         }
         Eyeball {
             mesh: Mesh::new(positions, triangles),

@@ -9,6 +9,7 @@ use super::base::BaseShape;
 use super::eyeball::Eyeball;
 use super::grid::{Grid, Row, direction, solve_theta};
 use super::layout::Layout;
+use super::mouth::{MouthFrame, MouthInterior};
 use super::params::HeadParams;
 use super::region::Region;
 use super::sculpt::{Sample, Sculpt, smoothstep};
@@ -316,7 +317,11 @@ impl Builder {
         let colors: Vec<[f32; 3]> = (0..mesh.vertex_count())
             .map(|v| self.color(mesh.positions[v], &info[v], regions[v]))
             .collect();
-        let colors = filter_to_mesh(colors, &mesh.triangles);
+        // Designed as display values; handed out linear, as glTF's COLOR_0 and the renderer read them.
+        let colors: Vec<[f32; 3]> = filter_to_mesh(colors, &mesh.triangles)
+            .into_iter()
+            .map(crate::color::srgb_to_linear)
+            .collect();
         let tissue_depth_cm = tissue_depths(&mesh.positions, &regions, &lm);
         let rings = ((resolution as f32).sqrt() / 4.0).clamp(12.0, 64.0) as usize;
         let iris = [0.28, 0.38, 0.48];
@@ -324,6 +329,13 @@ impl Builder {
             Eyeball::new(self.sculpt.eye_centres[0], self.p.eye_radius, rings, iris),
             Eyeball::new(self.sculpt.eye_centres[1], self.p.eye_radius, rings, iris),
         ];
+        let mouth = MouthInterior::new(
+            MouthFrame {
+                stomion: 0.5 * (lm[62] + lm[66]),
+                half_width: 0.5 * (lm[64].x - lm[60].x),
+            },
+            rings,
+        );
         GeneratedHead {
             params: self.p,
             mesh,
@@ -331,6 +343,7 @@ impl Builder {
             regions,
             colors,
             eyes,
+            mouth,
             lids,
             lips: LipContours { outer, inner },
             jaw_hinge,

@@ -33,6 +33,7 @@ mod eyeball;
 mod generate;
 mod grid;
 mod layout;
+mod mouth;
 mod params;
 mod region;
 mod sculpt;
@@ -40,6 +41,7 @@ mod tissue;
 
 pub use eyeball::{EyeRegion, Eyeball};
 pub use generate::{MAX_RESOLUTION, MIN_RESOLUTION, generate_head};
+pub use mouth::{Carrier, MouthInterior, MouthPart};
 pub use params::HeadParams;
 pub use region::Region;
 
@@ -104,10 +106,13 @@ pub struct GeneratedHead {
     pub landmarks: Landmarks68,
     /// What part of the face each vertex belongs to.
     pub regions: Vec<Region>,
-    /// A suggested skin colour per vertex, linear RGB (lips redder, brows and hair darker).
+    /// A suggested skin colour per vertex, linear RGB as glTF's `COLOR_0` (lips redder, brows and
+    /// hair darker; designed in sRGB from [`HeadParams::skin_color`] and converted).
     pub colors: Vec<[f32; 3]>,
     /// The eyeballs, [right, left].
     pub eyes: [Eyeball; 2],
+    /// The mouth interior behind the lips: cavity, teeth, tongue (separate meshes).
+    pub mouth: MouthInterior,
     /// The lid margins, [right eye, left eye].
     pub lids: [EyeLids; 2],
     /// The lip contours.

@@ -61,7 +61,7 @@ pub struct HeadParams {
     pub lower_face_height: f32,
     /// Forward fullness of the cheeks over the cheekbones (typ. 0.5).
     pub cheek_fullness: f32,
-    /// Base skin colour, linear RGB in 0..1.
+    /// Base skin colour as displayed, sRGB in 0..1 (the head's vertex colours are its linear values).
     pub skin_color: [f32; 3],
 }
 

@@ -1,5 +1,7 @@
 //! glTF 2.0 reading (`.gltf` with external or embedded buffers, and binary `.glb`).
-//! All triangle primitives of all meshes are merged in document order, in mesh-local space.
+//! The skin is the mesh whose extras hold the 68 landmarks (as tension writes it), read in
+//! mesh-local space, with every other mesh a node shows read as a separate part placed by its
+//! node; a file without landmarks has all triangle primitives merged in document order.
 //!
 //! The file is untrusted: buffers are read only from the GLB's BIN chunk, `data:` URIs, or
 //! relative paths to regular files inside the file's own folder, never more than their
@@ -16,7 +18,7 @@ use gltf::json::validation::Checked;
 use serde_json::Value;
 
 use crate::error::{ImportError, Place, clip};
-use crate::import::ImportedHead;
+use crate::import::{ImportedHead, ImportedPart};
 use crate::import::landmarks_json::landmarks_from_value;
 use crate::import::limits;
 use crate::mesh::{Mesh, compute_normals};
@@ -30,15 +32,20 @@ pub(crate) const CM_FILE_EXTENT: f32 = 5.0;
 
 /// Reads a glTF or GLB file.
 ///
-/// Every primitive of every mesh, in document order, is appended to one [`Mesh`]; vertex ids
+/// Where a mesh's `extras` hold `"landmarks68"` (tension's own exports), that mesh alone is the
+/// skin and every other mesh shown by a node of the default scene (eyeballs, teeth, tongue,
+/// mouth cavity) becomes an [`ImportedPart`](crate::import::ImportedPart), one per node, placed
+/// by the node's world transform and named by the node. Otherwise every primitive of every mesh,
+/// in document order, is appended to one [`Mesh`]; vertex ids
 /// are the concatenation of the primitives' vertex arrays (for a one-primitive head: the
-/// accessor's order). Node transforms are *not* applied: a head is expected to be authored +y
+/// accessor's order). Node transforms are *not* applied to the skin: a head is expected to be authored +y
 /// up, +z forward, in metres as glTF's unit is, and is read into this crate's centimetres
 /// (x 100). A file whose mesh spans more than 5 units along an axis is taken to be in
 /// centimetres already (tension's exports before it wrote metres, and tools that ignore the
 /// unit): no head is 5 m across. Triangle lists, strips and fans are accepted; points and lines are
 /// an [`ImportError::Unsupported`] error. Normals are the file's when every primitive has them,
-/// otherwise computed; uvs (set 0) are kept when every primitive has them.
+/// otherwise computed; uvs (set 0) and colours (`COLOR_0`, linear RGB as glTF defines it, alpha
+/// dropped) are kept when every primitive has them.
 ///
 /// Landmarks come from the first `extras` object holding `"landmarks68": [68 ids]`, looked
 /// for on the meshes, then the nodes, then the scenes; ids index the merged vertex array.
@@ -90,19 +97,155 @@ pub fn load_gltf(path: &Path) -> Result<ImportedHead, ImportError> {
     check_accessors(&document, &buffers, path)?;
     let document = &document;
 
-    let mut positions: Vec<Vec3> = Vec::new();
-    let mut normals: Vec<Vec3> = Vec::new();
-    let mut uvs: Vec<Vec2> = Vec::new();
-    let mut triangles: Vec<[u32; 3]> = Vec::new();
-    let mut all_normals = true;
-    let mut all_uvs = true;
+    // The skin: the mesh whose extras hold the 68 landmarks (as tension writes it, beside
+    // separate meshes for eyeballs, teeth, ...), otherwise every mesh merged.
+    let skin_index = skin_mesh(document);
+    let skin_meshes: Vec<gltf::Mesh> = match skin_index {
+        Some(i) => document.meshes().filter(|m| m.index() == i).collect(),
+        None => document.meshes().collect(),
+    };
+    let skin = read_meshes(&skin_meshes, &buffers, path, None)?;
+    if skin.positions.is_empty() {
+        return Err(ImportError::NoPositions {
+            path: path.to_path_buf(),
+        });
+    }
+    if skin.triangles.is_empty() {
+        return Err(ImportError::NoFaces {
+            path: path.to_path_buf(),
+        });
+    }
+    let (lo, hi) = skin.positions.iter().fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+    );
+    let scale = if (hi - lo).max_element() <= CM_FILE_EXTENT {
+        CM_PER_METRE
+    } else {
+        1.0
+    };
+    let (mesh, colors) = skin.finish(scale);
 
-    for mesh in document.meshes() {
+    // The other meshes, one per node that shows one, placed by the node's world transform.
+    let mut parts = Vec::new();
+    if let Some(skin_index) = skin_index {
+        let scene = document.default_scene().or_else(|| document.scenes().next());
+        let mut stack: Vec<(gltf::Node, glam::Mat4)> = scene
+            .map(|s| s.nodes().map(|n| (n, glam::Mat4::IDENTITY)).collect())
+            .unwrap_or_default();
+        let mut visited = 0usize;
+        while let Some((node, parent)) = stack.pop() {
+            visited += 1;
+            if visited > limits::MAX_PRIMITIVES {
+                return Err(ImportError::TooLarge {
+                    path: path.to_path_buf(),
+                    place: Place::Item("nodes".into()),
+                    what: format!("more than {} node instances", limits::MAX_PRIMITIVES),
+                    limit: format!("{} node instances", limits::MAX_PRIMITIVES),
+                });
+            }
+            let world = parent * glam::Mat4::from_cols_array_2d(&node.transform().matrix());
+            if let Some(m) = node.mesh().filter(|m| m.index() != skin_index) {
+                let read = read_meshes(std::slice::from_ref(&m), &buffers, path, Some(world))?;
+                if !read.positions.is_empty() && !read.triangles.is_empty() {
+                    let (mesh, colors) = read.finish(scale);
+                    let name = node.name().or(m.name()).unwrap_or("").to_string();
+                    parts.push(ImportedPart { name, mesh, colors });
+                }
+            }
+            stack.extend(node.children().map(|c| (c, world)));
+        }
+        parts.reverse();
+    }
+    let landmarks = find_landmarks(document, path, mesh.vertex_count())?;
+    Ok(ImportedHead {
+        mesh,
+        landmarks,
+        colors,
+        parts,
+    })
+}
+
+/// The first mesh whose `extras` hold `landmarks68`.
+fn skin_mesh(document: &gltf::Document) -> Option<usize> {
+    document.meshes().find_map(|m| {
+        let raw = m.extras().as_ref()?;
+        let value: Value = serde_json::from_str(raw.get()).ok()?;
+        value.get("landmarks68").map(|_| m.index())
+    })
+}
+
+/// Vertices, normals, uvs, colours and triangles of some primitives, merged, in file units.
+#[derive(Default)]
+struct RawMesh {
+    positions: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    uvs: Vec<Vec2>,
+    colors: Vec<[f32; 3]>,
+    triangles: Vec<[u32; 3]>,
+    all_normals: bool,
+    all_uvs: bool,
+    all_colors: bool,
+}
+
+impl RawMesh {
+    /// The mesh in centimetres (positions x `scale`) and its colours, if every primitive had them.
+    fn finish(self, scale: f32) -> (Mesh, Option<Vec<[f32; 3]>>) {
+        let mut positions = self.positions;
+        for p in &mut positions {
+            *p *= scale;
+        }
+        let mut normals = self.normals;
+        if !self.all_normals || normals.iter().any(|n| !n.is_finite()) {
+            compute_normals(&positions, &self.triangles, &mut normals);
+        } else {
+            for n in &mut normals {
+                *n = n.try_normalize().unwrap_or(Vec3::Z);
+            }
+        }
+        let uvs = (self.all_uvs && self.uvs.iter().all(|uv| uv.is_finite())).then_some(self.uvs);
+        let colors = (self.all_colors
+            && self
+                .colors
+                .iter()
+                .all(|c| c.iter().all(|v| v.is_finite())))
+        .then(|| {
+            self.colors
+                .into_iter()
+                .map(|c| c.map(|v| v.clamp(0.0, 1.0)))
+                .collect()
+        });
+        let mesh = Mesh {
+            positions,
+            normals,
+            uvs,
+            triangles: self.triangles,
+        };
+        (mesh, colors)
+    }
+}
+
+/// Reads every triangle primitive of `meshes` into one [`RawMesh`], positions and normals
+/// moved by `transform` when given (a node's world matrix).
+fn read_meshes(
+    meshes: &[gltf::Mesh],
+    buffers: &[Vec<u8>],
+    path: &Path,
+    transform: Option<glam::Mat4>,
+) -> Result<RawMesh, ImportError> {
+    let mut out = RawMesh {
+        all_normals: true,
+        all_uvs: true,
+        all_colors: true,
+        ..RawMesh::default()
+    };
+    let normal_matrix = transform.map(|t| glam::Mat3::from_mat4(t).inverse().transpose());
+    for mesh in meshes {
         for primitive in mesh.primitives() {
             let place =
                 |what: &str| Place::Item(format!("mesh {} primitive {} {what}", mesh.index(), primitive.index()));
             let reader = primitive.reader(|buffer| buffers.get(buffer.index()).map(|d| &d[..]));
-            let base = positions.len();
+            let base = out.positions.len();
             let Some(read) = reader.read_positions() else {
                 return Err(ImportError::Syntax {
                     path: path.to_path_buf(),
@@ -111,7 +254,10 @@ pub fn load_gltf(path: &Path) -> Result<ImportedHead, ImportError> {
                 });
             };
             for (k, p) in read.enumerate() {
-                let p = Vec3::from(p);
+                let mut p = Vec3::from(p);
+                if let Some(t) = transform {
+                    p = t.transform_point3(p);
+                }
                 if !p.is_finite() {
                     return Err(ImportError::NonFinite {
                         path: path.to_path_buf(),
@@ -119,19 +265,27 @@ pub fn load_gltf(path: &Path) -> Result<ImportedHead, ImportError> {
                         what: "position",
                     });
                 }
-                positions.push(p);
+                out.positions.push(p);
             }
-            let count = positions.len() - base;
+            let count = out.positions.len() - base;
             match reader.read_normals() {
-                Some(read) => normals.extend(read.map(Vec3::from)),
-                None => all_normals = false,
+                Some(read) => out.normals.extend(read.map(|n| {
+                    let n = Vec3::from(n);
+                    normal_matrix.map_or(n, |m| m * n)
+                })),
+                None => out.all_normals = false,
             }
-            normals.resize(positions.len(), Vec3::Z);
+            out.normals.resize(out.positions.len(), Vec3::Z);
             match reader.read_tex_coords(0) {
-                Some(read) => uvs.extend(read.into_f32().map(Vec2::from)),
-                None => all_uvs = false,
+                Some(read) => out.uvs.extend(read.into_f32().map(Vec2::from)),
+                None => out.all_uvs = false,
             }
-            uvs.resize(positions.len(), Vec2::ZERO);
+            out.uvs.resize(out.positions.len(), Vec2::ZERO);
+            match reader.read_colors(0) {
+                Some(read) => out.colors.extend(read.into_rgb_f32()),
+                None => out.all_colors = false,
+            }
+            out.colors.resize(out.positions.len(), [1.0; 3]);
 
             let indices: Vec<u32> = match (primitive.indices(), reader.read_indices()) {
                 (None, _) => (0..count as u32).collect(),
@@ -175,7 +329,7 @@ pub fn load_gltf(path: &Path) -> Result<ImportedHead, ImportError> {
                     });
                 }
             };
-            triangles.extend(
+            out.triangles.extend(
                 local
                     .into_iter()
                     .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
@@ -183,41 +337,7 @@ pub fn load_gltf(path: &Path) -> Result<ImportedHead, ImportError> {
             );
         }
     }
-    if positions.is_empty() {
-        return Err(ImportError::NoPositions {
-            path: path.to_path_buf(),
-        });
-    }
-    if triangles.is_empty() {
-        return Err(ImportError::NoFaces {
-            path: path.to_path_buf(),
-        });
-    }
-    let (lo, hi) = positions.iter().fold(
-        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
-        |(lo, hi), p| (lo.min(*p), hi.max(*p)),
-    );
-    if (hi - lo).max_element() <= CM_FILE_EXTENT {
-        for p in &mut positions {
-            *p *= CM_PER_METRE;
-        }
-    }
-    if !all_normals || normals.iter().any(|n| !n.is_finite()) {
-        compute_normals(&positions, &triangles, &mut normals);
-    } else {
-        for n in &mut normals {
-            *n = n.try_normalize().unwrap_or(Vec3::Z);
-        }
-    }
-    let uvs = (all_uvs && uvs.iter().all(|uv| uv.is_finite())).then_some(uvs);
-    let mesh = Mesh {
-        positions,
-        normals,
-        uvs,
-        triangles,
-    };
-    let landmarks = find_landmarks(document, path, mesh.vertex_count())?;
-    Ok(ImportedHead { mesh, landmarks })
+    Ok(out)
 }
 
 /// Looks for `landmarks68` in mesh, node and scene extras, in that order.
@@ -514,6 +634,10 @@ fn accepts(what: &str, ct: ComponentType, ty: Type, normalized: bool) -> bool {
             ty == Type::Vec2
                 && (ct == ComponentType::F32 || (normalized && matches!(ct, ComponentType::U8 | ComponentType::U16)))
         }
+        "COLOR_0" => {
+            matches!(ty, Type::Vec3 | Type::Vec4)
+                && (ct == ComponentType::F32 || (normalized && matches!(ct, ComponentType::U8 | ComponentType::U16)))
+        }
         "indices" => ty == Type::Scalar && matches!(ct, ComponentType::U8 | ComponentType::U16 | ComponentType::U32),
         _ => false,
     }
@@ -548,11 +672,12 @@ fn expected(what: &str) -> &'static str {
     match what {
         "POSITION" | "NORMAL" => "VEC3 of FLOAT",
         "TEXCOORD_0" => "VEC2 of FLOAT or normalized UNSIGNED_BYTE/UNSIGNED_SHORT",
+        "COLOR_0" => "VEC3 or VEC4 of FLOAT or normalized UNSIGNED_BYTE/UNSIGNED_SHORT",
         _ => "SCALAR of UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT",
     }
 }
 
-/// Checks every accessor that [`load_gltf`] reads (POSITION, NORMAL, TEXCOORD_0, indices):
+/// Checks every accessor that [`load_gltf`] reads (POSITION, NORMAL, TEXCOORD_0, COLOR_0, indices):
 /// component type and shape, a buffer view (no sparse storage), a stride no smaller than an
 /// element, every element inside its view and every view inside its buffer; attribute counts
 /// that agree within a primitive, and the merged vertex count within [`limits::MAX_VERTICES`].
@@ -632,6 +757,7 @@ fn check_accessors(document: &gltf::Document, buffers: &[Vec<u8>], path: &Path) 
                     Checked::Valid(Semantic::Positions) => "POSITION",
                     Checked::Valid(Semantic::Normals) => "NORMAL",
                     Checked::Valid(Semantic::TexCoords(0)) => "TEXCOORD_0",
+                    Checked::Valid(Semantic::Colors(0)) => "COLOR_0",
                     _ => continue,
                 };
                 let count = count_of(what, index.value())?;

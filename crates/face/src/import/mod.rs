@@ -87,6 +87,22 @@ pub struct ImportedHead {
     pub mesh: Mesh,
     /// The 68 landmarks, from a JSON file or the glTF's extras.
     pub landmarks: Option<Landmarks68>,
+    /// The skin's vertex colours (linear RGB in 0..=1, glTF's `COLOR_0`), when the file has them.
+    pub colors: Option<Vec<[f32; 3]>>,
+    /// Further meshes of a glTF whose skin is marked by its landmarks (eyeballs, teeth, ...),
+    /// one per node, in the scene's node order.
+    pub parts: Vec<ImportedPart>,
+}
+
+/// A mesh of a glTF beside the skin, as one node shows it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportedPart {
+    /// The node's name (or the mesh's).
+    pub name: String,
+    /// The mesh, in centimetres, moved by the node's world transform.
+    pub mesh: Mesh,
+    /// Its vertex colours (linear RGB), when the file has them.
+    pub colors: Option<Vec<[f32; 3]>>,
 }
 
 /// Reads a head from `.obj`, `.gltf` or `.glb` (by extension, case-insensitive).
@@ -101,6 +117,8 @@ pub fn load_head(path: &Path, landmarks: Option<&Path>) -> Result<ImportedHead, 
         Some("obj") => ImportedHead {
             mesh: load_obj(path)?,
             landmarks: None,
+            colors: None,
+            parts: Vec::new(),
         },
         Some("gltf" | "glb") => load_gltf(path)?,
         _ => {

@@ -1,5 +1,7 @@
 // Lit skin: wrapped Lambert from a key and a fill light, hemispheric ambient, a mild specular.
-// Colours are display RGB; both sides of a triangle are lit (the normal turns to the viewer).
+// Vertex colours are linear RGB (as glTF's COLOR_0): light is summed in linear RGB and the result
+// encoded to sRGB here, since the target stores display values as they are. Both sides of a
+// triangle are lit (the normal turns to the viewer).
 
 struct Frame {
     view_proj: mat4x4<f32>,
@@ -40,6 +42,13 @@ fn wrapped(n: vec3<f32>, l: vec3<f32>, w: f32) -> f32 {
     return max((dot(n, l) + w) / (1.0 + w), 0.0);
 }
 
+// The sRGB transfer function (IEC 61966-2-1), as `tension_render::linear_to_srgb` on the CPU.
+fn linear_to_srgb(c: vec3<f32>) -> vec3<f32> {
+    let low = c * 12.92;
+    let high = 1.055 * pow(max(c, vec3<f32>(0.0031308)), vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(high, low, c <= vec3<f32>(0.0031308));
+}
+
 @fragment
 fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
     var to_eye = -frame.forward.xyz;
@@ -65,5 +74,5 @@ fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
     let h = normalize(frame.key_dir.xyz + to_eye);
     let spec = 0.09 * pow(max(dot(n, h), 0.0), 28.0) * min(key * 4.0, 1.0);
     let rgb = clamp(diffuse + vec3<f32>(spec), vec3<f32>(0.0), vec3<f32>(1.0));
-    return vec4<f32>(rgb, 1.0);
+    return vec4<f32>(linear_to_srgb(rgb), 1.0);
 }

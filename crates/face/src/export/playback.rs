@@ -1,0 +1,121 @@
+//! Exact playback of solved frames in glTF: one absolute morph target per key frame, weighted
+//! one-hot at its key, so that a player that interpolates weights linearly (as glTF specifies)
+//! shows at every key exactly the solved shape, and between two keys the straight blend of them.
+//!
+//! Frames that the blend of their neighbouring keys reproduces within a tolerance are left out
+//! of the keys (a held apex, a linear stretch), so long steady passages cost nothing.
+
+use glam::Vec3;
+
+use super::gltf::MorphTarget;
+
+/// The frames of one mesh: its rest positions and its positions in every frame (cm).
+#[derive(Debug, Clone, Copy)]
+pub struct MeshFrames<'a> {
+    /// Positions at rest, the mesh the targets are relative to.
+    pub rest: &'a [Vec3],
+    /// Per frame, one position per vertex of `rest`.
+    pub frames: &'a [Vec<Vec3>],
+}
+
+/// The morph targets and per-key weights of one mesh for a list of keys.
+#[derive(Debug, Clone, Default)]
+pub struct MeshPlayback {
+    /// One target per key at which the mesh is away from rest (`frame_0012`, ...).
+    pub targets: Vec<MorphTarget>,
+    /// Per key, one weight per target (1 on the key's own target, 0 elsewhere).
+    pub weights: Vec<Vec<f32>>,
+}
+
+/// Longest run of frames between two keys that [`key_frames`] tries to bridge (bounds its work).
+const MAX_RUN: usize = 48;
+
+/// The frames to keep as keys: the first and the last, and every frame that the straight blend
+/// (in time) of the keys around it would miss by more than `tolerance_cm` on any mesh.
+///
+/// `times_s` holds one strictly increasing time per frame; every mesh has one entry per frame.
+pub fn key_frames(times_s: &[f32], meshes: &[MeshFrames], tolerance_cm: f32) -> Vec<usize> {
+    let n = times_s.len();
+    if n <= 2 {
+        return (0..n).collect();
+    }
+    let bridged = |a: usize, b: usize| -> bool {
+        let span = times_s[b] - times_s[a];
+        (a + 1..b).all(|i| {
+            let s = if span > 0.0 { (times_s[i] - times_s[a]) / span } else { 0.0 };
+            meshes.iter().all(|m| {
+                let (pa, pb, pi) = (&m.frames[a], &m.frames[b], &m.frames[i]);
+                pa.iter()
+                    .zip(pb)
+                    .zip(pi)
+                    .all(|((&x, &y), &p)| (x + (y - x) * s).distance(p) <= tolerance_cm)
+            })
+        })
+    };
+    let mut keys = vec![0];
+    let mut a = 0;
+    while a < n - 1 {
+        let mut b = a + 1;
+        while b + 1 < n && b + 1 - a <= MAX_RUN && bridged(a, b + 1) {
+            b += 1;
+        }
+        keys.push(b);
+        a = b;
+    }
+    keys
+}
+
+/// The targets and weights of `mesh` at `keys`: a target for each key whose frame differs from
+/// rest by more than `still_cm` somewhere, named `frame_NNNN` after the frame.
+pub fn mesh_playback(mesh: &MeshFrames, keys: &[usize], still_cm: f32) -> MeshPlayback {
+    let mut targets = Vec::new();
+    let mut own: Vec<Option<usize>> = Vec::with_capacity(keys.len());
+    for &k in keys {
+        let frame = &mesh.frames[k];
+        let moved = frame.iter().zip(mesh.rest).any(|(p, r)| p.distance(*r) > still_cm);
+        if moved {
+            own.push(Some(targets.len()));
+            targets.push(MorphTarget {
+                name: format!("frame_{k:04}"),
+                positions: frame.clone(),
+            });
+        } else {
+            own.push(None);
+        }
+    }
+    let weights = own
+        .iter()
+        .map(|o| {
+            let mut w = vec![0.0f32; targets.len()];
+            if let Some(t) = *o {
+                w[t] = 1.0;
+            }
+            w
+        })
+        .collect();
+    MeshPlayback { targets, weights }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_linear_stretch_needs_only_its_ends_and_a_bend_keeps_its_corner() {
+        let rest = vec![Vec3::ZERO; 2];
+        let times: Vec<f32> = (0..9).map(|i| i as f32 / 8.0).collect();
+        // Up linearly until frame 4, then held.
+        let frames: Vec<Vec<Vec3>> = (0..9)
+            .map(|i| vec![Vec3::Y * (i.min(4) as f32), Vec3::ZERO])
+            .collect();
+        let mesh = MeshFrames {
+            rest: &rest,
+            frames: &frames,
+        };
+        assert_eq!(key_frames(&times, &[mesh], 1e-4), vec![0, 4, 8]);
+        let play = mesh_playback(&mesh, &[0, 4, 8], 1e-6);
+        // Frame 0 is at rest: no target of its own.
+        assert_eq!(play.targets.len(), 2);
+        assert_eq!(play.weights, vec![vec![0.0, 0.0], vec![1.0, 0.0], vec![0.0, 1.0]]);
+    }
+}

@@ -1,0 +1,158 @@
+//! The rigid parts of a head beside its skin (eyeballs, teeth, tongue, mouth cavity) and where a
+//! face's rigid status puts them: one kinematics for drawing, glTF and OBJ.
+//!
+//! The skin is the tension net's; these parts are not in the net. Eyeballs turn about their
+//! centres with the gaze AUs (61-66), the upper teeth and the cavity's dome stay on the skull,
+//! and the lower teeth, the cavity's bowl and the tongue turn with the jaw's hinge exactly as
+//! the net's jaw body does; AU 19 slides the tongue forward out of the mouth.
+
+use glam::{Quat, Vec3};
+
+use crate::head::{Carrier, GeneratedHead};
+use crate::mesh::Mesh;
+use crate::rig::Face;
+
+/// How a part moves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PartMotion {
+    /// Fixed to the skull.
+    Skull,
+    /// Turned with the jaw hinge.
+    Jaw,
+    /// With the jaw, and slid by `out_cm` (head coordinates, before the jaw's turn) at full
+    /// tongue show.
+    Tongue {
+        /// The slide at `tongue_out = 1`, cm.
+        out_cm: Vec3,
+    },
+    /// An eyeball, turned about `centre` by the gaze of eye `eye` (0 right, 1 left).
+    Eye {
+        /// Which eye: 0 the subject's right, 1 the left.
+        eye: usize,
+        /// Centre of rotation, cm.
+        centre: Vec3,
+    },
+}
+
+/// A rigid part: its mesh at rest, colours and motion.
+#[derive(Debug, Clone)]
+pub struct HeadPart {
+    /// Its name in exports (`eye_right`, `teeth_lower`, ...).
+    pub name: String,
+    /// The mesh at rest, cm.
+    pub mesh: Mesh,
+    /// Linear RGB per vertex, if any.
+    pub colors: Option<Vec<[f32; 3]>>,
+    /// How it moves.
+    pub motion: PartMotion,
+}
+
+/// Where the rigid status of a face puts the parts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PartPose {
+    /// A point on the jaw's hinge axis, cm.
+    pub jaw_pivot: Vec3,
+    /// The jaw's turn about that point.
+    pub jaw_rotation: Quat,
+    /// Each eye's turn about its centre, [right, left].
+    pub eye_rotation: [Quat; 2],
+    /// Tongue show, 0..=1.
+    pub tongue_out: f32,
+}
+
+impl PartPose {
+    /// Everything at rest.
+    pub const REST: PartPose = PartPose {
+        jaw_pivot: Vec3::ZERO,
+        jaw_rotation: Quat::IDENTITY,
+        eye_rotation: [Quat::IDENTITY; 2],
+        tongue_out: 0.0,
+    };
+
+    /// The pose of `face` now: its jaw body's hinge as the solver holds it, its gaze and its
+    /// tongue show.
+    pub fn of(face: &Face) -> PartPose {
+        let mut pose = PartPose::REST;
+        if let Some(jaw) = face.rig().jaw_body {
+            let bodies = face.solver().net().bodies();
+            if let (Some(body), Some(&angle)) = (bodies.get(jaw as usize), face.solver().hinge_angles().get(jaw as usize)) {
+                pose.jaw_pivot = body.hinge.pivot;
+                pose.jaw_rotation = Quat::from_axis_angle(body.hinge.axis.normalize_or(Vec3::X), angle);
+            }
+        }
+        let gaze = face.eye_rotation();
+        pose.eye_rotation = [gaze; 2];
+        pose.tongue_out = face.rigid_status().tongue_out.clamp(0.0, 1.0);
+        pose
+    }
+
+    /// Where the jaw puts a point at rest position `p`.
+    pub fn on_jaw(&self, p: Vec3) -> Vec3 {
+        self.jaw_pivot + self.jaw_rotation * (p - self.jaw_pivot)
+    }
+}
+
+impl HeadPart {
+    /// The part's vertex positions in `pose`, written into `out` (cleared first).
+    pub fn place_into(&self, pose: &PartPose, out: &mut Vec<Vec3>) {
+        out.clear();
+        let rest = &self.mesh.positions;
+        match self.motion {
+            PartMotion::Skull => out.extend_from_slice(rest),
+            PartMotion::Jaw => out.extend(rest.iter().map(|&p| pose.on_jaw(p))),
+            PartMotion::Tongue { out_cm } => {
+                let slide = out_cm * pose.tongue_out;
+                out.extend(rest.iter().map(|&p| pose.on_jaw(p + slide)));
+            }
+            PartMotion::Eye { eye, centre } => {
+                let r = pose.eye_rotation[eye.min(1)];
+                out.extend(rest.iter().map(|&p| centre + r * (p - centre)));
+            }
+        }
+    }
+
+    /// The part's vertex positions in `pose`.
+    pub fn placed(&self, pose: &PartPose) -> Vec<Vec3> {
+        let mut out = Vec::with_capacity(self.mesh.vertex_count());
+        self.place_into(pose, &mut out);
+        out
+    }
+
+    /// Whether the part moves at all with the rigid status.
+    pub fn moves(&self) -> bool {
+        self.motion != PartMotion::Skull
+    }
+}
+
+/// The generated head's parts: the eyeballs (`eye_right`, `eye_left`), then the mouth interior
+/// (`cavity_upper`, `teeth_upper`, `cavity_lower`, `teeth_lower`, `tongue`).
+pub fn generated_parts(head: &GeneratedHead) -> Vec<HeadPart> {
+    let mut parts: Vec<HeadPart> = head
+        .eyes
+        .iter()
+        .zip(["eye_right", "eye_left"])
+        .enumerate()
+        .map(|(eye, (e, name))| HeadPart {
+            name: name.to_string(),
+            mesh: e.mesh.clone(),
+            colors: Some(e.colors.clone()),
+            motion: PartMotion::Eye { eye, centre: e.centre },
+        })
+        .collect();
+    for p in &head.mouth.parts {
+        let motion = match p.carrier {
+            Carrier::Skull => PartMotion::Skull,
+            Carrier::Jaw => PartMotion::Jaw,
+            Carrier::Tongue => PartMotion::Tongue {
+                out_cm: head.mouth.tongue_out_cm,
+            },
+        };
+        parts.push(HeadPart {
+            name: p.name.to_string(),
+            mesh: p.mesh.clone(),
+            colors: Some(p.colors.clone()),
+            motion,
+        });
+    }
+    parts
+}
