@@ -10,6 +10,7 @@
 pub mod animation;
 pub mod error;
 pub mod fig4;
+pub mod gltf_out;
 pub mod output;
 pub mod pipeline;
 pub mod progress;

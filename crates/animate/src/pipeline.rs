@@ -47,6 +47,8 @@ pub struct FrameOutputs {
     pub thumbnail_width: Option<u32>,
     /// Keep every full image (for callers that compose them, e.g. Fig. 4's sheet).
     pub keep_images: bool,
+    /// Keep every frame's pose (for an exact glTF playback of the solved frames).
+    pub keep_poses: bool,
 }
 
 /// Busy time of each stage over a whole export.
@@ -77,6 +79,8 @@ pub struct ExportReport {
     pub thumbnails: Vec<RgbaImage>,
     /// Full images when asked for.
     pub images: Vec<RgbaImage>,
+    /// Every frame's pose when asked for.
+    pub poses: Vec<FacePose>,
     /// Stage timings.
     pub times: StageTimes,
 }
@@ -247,6 +251,9 @@ fn encode_stage(
         busy += t.elapsed();
         if outputs.keep_images {
             report.images.push(r.image);
+        }
+        if outputs.keep_poses {
+            report.poses.push(r.job.pose.clone());
         }
         report.landmarks_px.push(r.landmarks);
         report.status.push((r.job.muscles, r.job.rigid));

@@ -158,6 +158,8 @@ fn the_gltf_has_a_target_per_au_and_side_and_arkit_names() {
             "f",
             "--gltf",
             "face.glb",
+            "--gltf-mode",
+            "authoring",
             "-q",
         ],
     );

@@ -19,8 +19,9 @@ use animate::animation::{DEFAULT_RESOLUTION, FramePlan, load_timeline_with, pars
 use animate::fig4;
 use animate::output::OutputSet;
 use animate::pipeline::{FrameOutputs, export_frames, landmarks_json, write_atomic};
-use face::export::bake::{bake_pose_count, bake_targets, target_weights};
-use face::export::gltf::{GltfScene, MorphTarget, WeightsAnimation, save as save_gltf};
+use animate::gltf_out;
+use face::export::bake::{bake_pose_count, bake_targets};
+use face::parts::HeadPart;
 use face::rig::{MuscleLayout, RigConfig, RigInput};
 use face::{Face, Mesh};
 use face_render::{FaceAssets, FaceRenderer, FaceStyle, View};
@@ -185,10 +186,16 @@ struct Args {
     /// Also write a contact sheet of the frames (Fig. 4: where its sheet goes, default out/fig4.png).
     #[arg(long, value_name = "FILE")]
     sheet: Option<PathBuf>,
-    /// Also write a glTF (.glb or .gltf): the head with a morph target per AU and side and per
-    /// ARKit blendshape, and the animation of their weights.
+    /// Also write a glTF (.glb or .gltf) of the head, its eyeballs and mouth interior, and the
+    /// animation (see --gltf-mode).
     #[arg(long, value_name = "FILE")]
     gltf: Option<PathBuf>,
+    /// What the glTF holds: `exact` plays the solved frames back exactly (one morph target per
+    /// key frame, weighted one-hot); `authoring` has a target per AU and side and per ARKit
+    /// name, and an animation that blends them linearly (an approximation). Without an
+    /// animation (no --aus or --timeline) the glTF is the authoring one.
+    #[arg(long, value_enum, value_name = "MODE", default_value_t = GltfModeArg::Exact)]
+    gltf_mode: GltfModeArg,
     /// Also write one OBJ per frame (frame_0000.obj, ...), vertices in the input mesh's order.
     #[arg(long, value_name = "DIR")]
     obj_dir: Option<PathBuf>,
@@ -208,6 +215,15 @@ struct Args {
     /// Print nothing but errors.
     #[arg(long, short)]
     quiet: bool,
+}
+
+/// What the glTF holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum GltfModeArg {
+    /// The solved frames, exactly: one morph target per key frame.
+    Exact,
+    /// A morph target per AU and side and per ARKit name; the animation blends them linearly.
+    Authoring,
 }
 
 /// On or off.
@@ -277,7 +293,7 @@ struct Head {
     face: Face,
     assets: FaceAssets,
     mesh: Mesh,
-    eyes: Vec<(String, Mesh, Vec<[f32; 3]>)>,
+    parts: Vec<HeadPart>,
 }
 
 /// The head and layout as read and checked, before anything is rigged (or a GPU probed).
@@ -349,17 +365,12 @@ fn rig(args: &Args, loaded: Loaded, backend: tension_core::Backend) -> Result<He
         Loaded::Generated(head, layout) => {
             let mut face = Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), solver)?;
             face.set_increments(args.increments.unwrap_or(4));
-            let eyes = head
-                .eyes
-                .iter()
-                .zip(["eye_right", "eye_left"])
-                .map(|(e, n)| (n.to_string(), e.mesh.clone(), e.colors.clone()))
-                .collect();
+            let assets = FaceAssets::from_generated(&head);
             Head {
-                assets: FaceAssets::from_generated(&head),
+                parts: assets.parts.clone(),
+                assets,
                 mesh: head.mesh,
                 face,
-                eyes,
             }
         }
         Loaded::Imported(imported, layout) => {
@@ -373,7 +384,7 @@ fn rig(args: &Args, loaded: Loaded, backend: tension_core::Backend) -> Result<He
                 face,
                 assets: FaceAssets::default(),
                 mesh,
-                eyes: Vec::new(),
+                parts: Vec::new(),
             }
         }
     };
@@ -490,6 +501,7 @@ fn run(args: &Args) -> Result<()> {
 
     outputs.create()?;
     let mut wrote: Vec<String> = Vec::new();
+    let mut poses: Vec<face_render::FacePose> = Vec::new();
     match &plan {
         None => {
             let sheet = sheet.clone().unwrap_or_else(|| out_dir.join("fig4.png"));
@@ -512,6 +524,7 @@ fn run(args: &Args) -> Result<()> {
                 obj_mesh: obj_dir.as_ref().map(|_| head.mesh.clone()),
                 thumbnail_width: sheet.as_ref().map(|_| (args.size.width / 2).clamp(64, 256)),
                 keep_images: false,
+                keep_poses: gltf_out.is_some() && args.gltf_mode == GltfModeArg::Exact,
             };
             let pb = bar(plan.len(), "frames", args.quiet);
             let (view, style) = (args.view.0, args.style.0);
@@ -520,6 +533,8 @@ fn run(args: &Args) -> Result<()> {
                 solve_plan(face, plan, &table, view, style, sink)
             })?;
             pb.finish_and_clear();
+            let mut report = report;
+            poses = std::mem::take(&mut report.poses);
             write_atomic(
                 &out_dir.join("landmarks2d.json"),
                 landmarks_json(args.size.width, args.size.height, view, &report.landmarks_px).as_bytes(),
@@ -576,54 +591,56 @@ fn run(args: &Args) -> Result<()> {
     }
 
     if let (Some(path), Some(target)) = (&gltf_out, &args.gltf) {
-        say(
-            args,
-            format!("baking {} poses for the glTF's morph targets", bake_pose_count()),
-        );
-        let pb = bar(bake_pose_count(), "baking", args.quiet);
-        let targets = bake_targets(&neutral, &table, &|| pb.inc(1))?;
-        pb.finish_and_clear();
-        let base_positions = neutral.skin_positions();
-        let mut base = Mesh::new(base_positions, head.mesh.triangles.clone());
+        let t = Instant::now();
+        let mut base = Mesh::new(neutral.skin_positions(), head.mesh.triangles.clone());
         base.uvs = head.mesh.uvs.clone();
-        let morphs: Vec<MorphTarget> = targets
-            .iter()
-            .map(|t| MorphTarget {
-                name: t.name.clone(),
-                positions: t.positions.clone(),
-            })
-            .collect();
-        let animation = plan.as_ref().map(|plan| WeightsAnimation {
-            name: args.aus.clone().unwrap_or_else(|| "timeline".to_string()),
-            times_s: plan.times.iter().map(|&t| t as f32).collect(),
-            weights: plan.intensities.iter().map(|i| target_weights(&targets, i)).collect(),
-        });
         let colors = head.assets.colors.clone();
-        let extra: Vec<face::export::gltf::ExtraMesh> = head
-            .eyes
-            .iter()
-            .map(|(n, m, c)| (n.as_str(), m, Some(c.as_slice())))
-            .collect();
-        let scene = GltfScene {
-            mesh: &base,
-            colors: colors.as_deref(),
-            targets: &morphs,
-            animation: animation
-                .as_ref()
-                .filter(|a| !morphs.is_empty() && !a.times_s.is_empty()),
-            extra_meshes: &extra,
-            landmarks68: Some(*neutral.landmarks()),
-        };
-        save_gltf(&scene, path).with_context(|| format!("cannot write {}", target.display()))?;
-        wrote.push(format!(
-            "{}  (glTF: {} morph targets{})",
-            target.display(),
-            morphs.len(),
-            if scene.animation.is_some() {
-                ", weights animation"
-            } else {
-                ""
+        let landmarks = *neutral.landmarks();
+        let name = args.aus.clone().unwrap_or_else(|| "timeline".to_string());
+        let exact = plan.as_ref().filter(|_| args.gltf_mode == GltfModeArg::Exact);
+        let (content, what) = match exact {
+            Some(plan) => {
+                let times: Vec<f32> = plan.times.iter().map(|&t| t as f32).collect();
+                let content = gltf_out::exact(base, colors, &head.parts, landmarks, &name, &times, &poses);
+                let keys = content.animation.as_ref().map_or(0, |a| a.times_s.len());
+                (content, format!("exact playback: {keys} key frames of {}", plan.len()))
             }
+            None => {
+                say(
+                    args,
+                    format!("baking {} poses for the glTF's morph targets", bake_pose_count()),
+                );
+                let pb = bar(bake_pose_count(), "baking", args.quiet);
+                let targets = bake_targets(&neutral, &table, &|| pb.inc(1))?;
+                pb.finish_and_clear();
+                let times: Vec<f32> = plan
+                    .as_ref()
+                    .map(|p| p.times.iter().map(|&t| t as f32).collect())
+                    .unwrap_or_default();
+                let animation = plan
+                    .as_ref()
+                    .map(|p| (name.as_str(), times.as_slice(), p.intensities.as_slice()));
+                let content = gltf_out::authoring(base, colors, &head.parts, landmarks, &targets, animation);
+                let what = format!(
+                    "authoring: {} targets per AU and ARKit name{}",
+                    content.targets.len(),
+                    if content.animation.is_some() {
+                        ", weights animation"
+                    } else {
+                        ""
+                    }
+                );
+                (content, what)
+            }
+        };
+        content
+            .save(path)
+            .with_context(|| format!("cannot write {}", target.display()))?;
+        wrote.push(format!(
+            "{}  (glTF, {what}; {} morph targets in all; {:.1} s)",
+            target.display(),
+            content.target_count(),
+            t.elapsed().as_secs_f64()
         ));
     }
 

@@ -24,6 +24,7 @@ use facs::{
 use glam::Vec3;
 use rayon::prelude::*;
 
+use crate::parts::PartPose;
 use crate::rig::{Face, RigError};
 
 /// What a baked target stands for, and so how an animation drives it.
@@ -44,6 +45,8 @@ pub struct BakedTarget {
     pub drive: TargetDrive,
     /// Skin positions, one per vertex in the mesh's order, cm.
     pub positions: Vec<Vec3>,
+    /// Where the pose puts the rigid parts (jaw, gaze, tongue), for their own targets.
+    pub parts: PartPose,
 }
 
 /// Whether an AU moves the face when posed alone: contraction codes with muscles, the lips part,
@@ -116,14 +119,14 @@ pub fn bake_targets(
         poses.entry(key(i)).or_insert_with(|| i.clone());
     }
     let poses: Vec<(String, AuIntensities)> = poses.into_iter().collect();
-    let solved: Vec<Result<(String, Vec<Vec3>), RigError>> = poses
+    let solved: Vec<Result<(String, (Vec<Vec3>, PartPose)), RigError>> = poses
         .par_iter()
         .map(|(k, i)| {
             let mut face = neutral.clone();
             let (m, r) = i.to_status(table);
             face.apply_status(&m, &r, |_, _| {})?;
             on_done();
-            Ok((k.clone(), face.skin_positions()))
+            Ok((k.clone(), (face.skin_positions(), PartPose::of(&face))))
         })
         .collect();
     let mut by_key = BTreeMap::new();
@@ -134,15 +137,21 @@ pub fn bake_targets(
     let base = neutral.skin_positions();
     let scale = (neutral.landmark_positions()[36] - neutral.landmark_positions()[45]).length() / 9.6;
     let mut out = Vec::new();
+    let rest = PartPose::of(neutral);
     for (name, drive, i) in wanted {
-        let positions = by_key.get(&key(&i)).cloned().unwrap_or_else(|| base.clone());
+        let (positions, parts) = by_key.get(&key(&i)).cloned().unwrap_or_else(|| (base.clone(), rest));
         let moved = positions
             .iter()
             .zip(&base)
             .map(|(a, b)| (*a - *b).length())
             .fold(0.0f32, f32::max);
         if moved > 1e-4 * scale.max(1e-3) {
-            out.push(BakedTarget { name, drive, positions });
+            out.push(BakedTarget {
+                name,
+                drive,
+                positions,
+                parts,
+            });
         }
     }
     Ok(out)

@@ -1,0 +1,242 @@
+//! What `animate --gltf` writes, in its two modes.
+//!
+//! - [`GltfMode::Exact`] (the default): the solved frames themselves. Each key frame is one
+//!   absolute morph target of the skin (and of each moving part: lower teeth, tongue, the
+//!   cavity's bowl, the eyeballs), weighted 1 at its key and 0 elsewhere, so a player that
+//!   interpolates weights linearly shows at each frame's time exactly the solved frame; frames
+//!   that the blend of their neighbours reproduces within [`PLAYBACK_TOLERANCE_CM`] are not keys.
+//! - [`GltfMode::Authoring`]: one target per AU and side and per ARKit name, baked from neutral,
+//!   and an animation that blends the AU targets linearly by intensity (an approximation of the
+//!   solved frames: the physics' masking is not linear).
+
+use std::path::Path;
+
+use face::export::bake::{BakedTarget, target_weights};
+use face::export::gltf::{ExtraMesh, GltfExportError, GltfScene, MorphTarget, WeightsAnimation, save};
+use face::export::playback::{MeshFrames, key_frames, mesh_playback};
+use face::parts::{HeadPart, PartPose};
+use face::{Landmarks68, Mesh};
+use face_render::FacePose;
+use facs::AuIntensities;
+
+/// How far (cm) a frame may be from the blend of its neighbouring keys and still be left out of
+/// the keys in [`GltfMode::Exact`]: a tenth of the 0.01 cm that playback is tested to.
+pub const PLAYBACK_TOLERANCE_CM: f32 = 0.001;
+
+/// A vertex that moves less than this (cm) counts as at rest.
+const STILL_CM: f32 = 1e-5;
+
+/// The two kinds of glTF `animate` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum GltfMode {
+    /// The solved frames, exactly (per-frame targets).
+    #[default]
+    Exact,
+    /// Per-AU and ARKit targets for authoring, with a linear blend as the animation.
+    Authoring,
+}
+
+/// One mesh beside the skin, owned, with its targets and weights.
+#[derive(Clone, Debug)]
+pub struct PartContent {
+    /// Node and mesh name.
+    pub name: String,
+    /// The mesh at rest.
+    pub mesh: Mesh,
+    /// Linear RGB colours.
+    pub colors: Option<Vec<[f32; 3]>>,
+    /// Its morph targets.
+    pub targets: Vec<MorphTarget>,
+    /// Per animation key, one weight per target.
+    pub weights: Option<Vec<Vec<f32>>>,
+}
+
+/// Everything one glTF holds, owned.
+#[derive(Clone, Debug)]
+pub struct GltfContent {
+    /// The skin at rest.
+    pub base: Mesh,
+    /// Its linear RGB colours.
+    pub colors: Option<Vec<[f32; 3]>>,
+    /// The skin's morph targets.
+    pub targets: Vec<MorphTarget>,
+    /// The animation of all weights.
+    pub animation: Option<WeightsAnimation>,
+    /// The rigid parts.
+    pub parts: Vec<PartContent>,
+    /// The 68 landmarks.
+    pub landmarks: Landmarks68,
+}
+
+impl GltfContent {
+    /// Writes the content as `.glb` or `.gltf` (by `path`'s extension), atomically.
+    pub fn save(&self, path: &Path) -> Result<(), GltfExportError> {
+        let extras: Vec<ExtraMesh> = self
+            .parts
+            .iter()
+            .map(|p| ExtraMesh {
+                name: &p.name,
+                mesh: &p.mesh,
+                colors: p.colors.as_deref(),
+                targets: &p.targets,
+                weights: p.weights.as_deref().filter(|_| self.animation.is_some()),
+            })
+            .collect();
+        let scene = GltfScene {
+            mesh: &self.base,
+            colors: self.colors.as_deref(),
+            targets: &self.targets,
+            animation: self.animation.as_ref().filter(|_| !self.targets.is_empty()),
+            extra_meshes: &extras,
+            landmarks68: Some(self.landmarks),
+        };
+        save(&scene, path)
+    }
+
+    /// How many morph targets the file holds, over all meshes.
+    pub fn target_count(&self) -> usize {
+        self.targets.len() + self.parts.iter().map(|p| p.targets.len()).sum::<usize>()
+    }
+}
+
+/// The still parts (no targets), as an authoring or exact scene starts them.
+fn still(part: &HeadPart) -> PartContent {
+    PartContent {
+        name: part.name.clone(),
+        mesh: part.mesh.clone(),
+        colors: part.colors.clone(),
+        targets: Vec::new(),
+        weights: None,
+    }
+}
+
+/// The exact playback of `poses` (one per frame, at `times_s`) over `base` (the skin at rest).
+pub fn exact(
+    base: Mesh,
+    colors: Option<Vec<[f32; 3]>>,
+    parts: &[HeadPart],
+    landmarks: Landmarks68,
+    name: &str,
+    times_s: &[f32],
+    poses: &[FacePose],
+) -> GltfContent {
+    let skin_frames: Vec<Vec<glam::Vec3>> = poses.iter().map(|p| p.skin.clone()).collect();
+    let part_frames: Vec<Vec<Vec<glam::Vec3>>> = parts
+        .iter()
+        .map(|part| {
+            if part.moves() {
+                poses.iter().map(|p| part.placed(&p.parts)).collect()
+            } else {
+                Vec::new()
+            }
+        })
+        .collect();
+    let mut meshes = vec![MeshFrames {
+        rest: &base.positions,
+        frames: &skin_frames,
+    }];
+    for (part, frames) in parts.iter().zip(&part_frames) {
+        if !frames.is_empty() {
+            meshes.push(MeshFrames {
+                rest: &part.mesh.positions,
+                frames,
+            });
+        }
+    }
+    let keys = key_frames(times_s, &meshes, PLAYBACK_TOLERANCE_CM);
+    let skin = mesh_playback(&meshes[0], &keys, STILL_CM);
+    let mut out_parts = Vec::with_capacity(parts.len());
+    for (part, frames) in parts.iter().zip(&part_frames) {
+        let mut content = still(part);
+        if !frames.is_empty() {
+            let play = mesh_playback(
+                &MeshFrames {
+                    rest: &part.mesh.positions,
+                    frames,
+                },
+                &keys,
+                STILL_CM,
+            );
+            if !play.targets.is_empty() {
+                content.targets = play.targets;
+                content.weights = Some(play.weights);
+            }
+        }
+        out_parts.push(content);
+    }
+    let animation = WeightsAnimation {
+        name: name.to_string(),
+        times_s: keys.iter().map(|&k| times_s[k]).collect(),
+        weights: skin.weights,
+    };
+    GltfContent {
+        base,
+        colors,
+        animation: (!skin.targets.is_empty()).then_some(animation),
+        targets: skin.targets,
+        parts: out_parts,
+        landmarks,
+    }
+}
+
+/// The authoring scene: the baked `targets` on the skin and, on each moving part, one target of
+/// the same name wherever that pose moves it; with `animation` (name, times, AU intensities per
+/// frame) a linear blend of the AU targets.
+pub fn authoring(
+    base: Mesh,
+    colors: Option<Vec<[f32; 3]>>,
+    parts: &[HeadPart],
+    landmarks: Landmarks68,
+    targets: &[BakedTarget],
+    animation: Option<(&str, &[f32], &[AuIntensities])>,
+) -> GltfContent {
+    let weights: Option<Vec<Vec<f32>>> =
+        animation.map(|(_, _, frames)| frames.iter().map(|i| target_weights(targets, i)).collect());
+    let rest = PartPose::REST;
+    let mut out_parts = Vec::with_capacity(parts.len());
+    for part in parts {
+        let mut content = still(part);
+        if part.moves() {
+            let at_rest = part.placed(&rest);
+            let mut used = Vec::new();
+            for (k, t) in targets.iter().enumerate() {
+                let positions = part.placed(&t.parts);
+                if positions.iter().zip(&at_rest).any(|(a, b)| a.distance(*b) > STILL_CM) {
+                    used.push(k);
+                    content.targets.push(MorphTarget {
+                        name: t.name.clone(),
+                        positions,
+                    });
+                }
+            }
+            if !used.is_empty() {
+                content.weights = weights
+                    .as_ref()
+                    .map(|w| w.iter().map(|key| used.iter().map(|&k| key[k]).collect()).collect());
+            } else {
+                content.targets.clear();
+            }
+        }
+        out_parts.push(content);
+    }
+    let morphs: Vec<MorphTarget> = targets
+        .iter()
+        .map(|t| MorphTarget {
+            name: t.name.clone(),
+            positions: t.positions.clone(),
+        })
+        .collect();
+    let animation = animation.zip(weights).map(|((name, times, _), weights)| WeightsAnimation {
+        name: name.to_string(),
+        times_s: times.to_vec(),
+        weights,
+    });
+    GltfContent {
+        base,
+        colors,
+        targets: morphs,
+        animation: animation.filter(|a| !a.times_s.is_empty()),
+        parts: out_parts,
+        landmarks,
+    }
+}
