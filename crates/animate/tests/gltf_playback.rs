@@ -223,3 +223,183 @@ fn authoring_mode_blends_per_au_targets_and_exact_is_the_default() {
     assert!(!names.is_empty() && names.iter().all(|n| n.starts_with("frame_")), "{names:?}");
     validate_clean(&[dir.join("authoring.glb"), dir.join("exact.glb")]);
 }
+
+/// The first mesh a ray from `origin` along `dir` meets: (node name, distance).
+fn first_hit(meshes: &[(String, Vec<Vec3>, Vec<[u32; 3]>)], origin: Vec3, dir: Vec3) -> Option<(String, f32)> {
+    let mut best: Option<(String, f32)> = None;
+    for (name, p, tris) in meshes {
+        for t in tris {
+            let (a, b, c) = (p[t[0] as usize], p[t[1] as usize], p[t[2] as usize]);
+            // Moller-Trumbore, both sides.
+            let (e1, e2) = (b - a, c - a);
+            let h = dir.cross(e2);
+            let det = e1.dot(h);
+            if det.abs() < 1e-9 {
+                continue;
+            }
+            let s = origin - a;
+            let u = s.dot(h) / det;
+            let q = s.cross(e1);
+            let v = dir.dot(q) / det;
+            let d = e2.dot(q) / det;
+            if u < 0.0 || v < 0.0 || u + v > 1.0 || d <= 0.0 {
+                continue;
+            }
+            if best.as_ref().is_none_or(|(_, bd)| d < *bd) {
+                best = Some((name.clone(), d));
+            }
+        }
+    }
+    best
+}
+
+/// Whether `p` is inside the polygon `poly` (xy).
+fn inside(poly: &[glam::Vec2], p: glam::Vec2) -> bool {
+    let mut inside = false;
+    for k in 0..poly.len() {
+        let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+            inside = !inside;
+        }
+    }
+    inside
+}
+
+#[test]
+fn an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = scratch("mouth");
+    let out = animate(
+        &dir,
+        &[
+            "--aus", "27E", "--frames", "6", "--size", "48x48", "--resolution", "2500", "--out", "f", "--gltf",
+            "face.glb", "-q",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    let g = Gltf::open(&dir.join("face.glb"));
+    let last = 5.0 / 24.0;
+    let triangles = g.meshes();
+    let names: Vec<&str> = triangles.iter().map(|(n, _)| n.as_str()).collect();
+    for part in ["cavity_upper", "cavity_lower", "teeth_upper", "teeth_lower", "tongue"] {
+        assert!(names.contains(&part), "no {part} in {names:?}");
+    }
+    let meshes: Vec<(String, Vec<Vec3>, Vec<[u32; 3]>)> = triangles
+        .iter()
+        .map(|(n, t)| (n.clone(), g.positions_at(n, last), t.clone()))
+        .collect();
+
+    // The mouth opening in the front view: the inner lip line of the same head (same topology).
+    let head = face::generate_head(&face::HeadParams::default(), 2500).unwrap();
+    let skin = &meshes.iter().find(|m| m.0 == "head").unwrap().1;
+    let lip: Vec<glam::Vec2> = head.lips.inner.iter().map(|&v| skin[v as usize].truncate()).collect();
+    let centre = lip.iter().copied().sum::<glam::Vec2>() / lip.len() as f32;
+    let (lo, hi) = lip.iter().fold((glam::Vec2::MAX, glam::Vec2::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    assert!(hi.y - lo.y > 1.5, "27E opens the lips {} cm", hi.y - lo.y);
+    let (mut rays, mut interior) = (0, 0);
+    let mut missed = Vec::new();
+    for i in 0..=30 {
+        for j in 0..=30 {
+            let p = glam::Vec2::new(
+                lo.x + (hi.x - lo.x) * i as f32 / 30.0,
+                lo.y + (hi.y - lo.y) * j as f32 / 30.0,
+            );
+            // Well inside the opening (the lips' own edges may overhang it a little).
+            if !inside(&lip, centre + (p - centre) / 0.85) {
+                continue;
+            }
+            rays += 1;
+            match first_hit(&meshes, p.extend(40.0), -Vec3::Z) {
+                Some((name, _)) if name.starts_with("cavity") || name.starts_with("teeth") || name == "tongue" => {
+                    interior += 1
+                }
+                other => missed.push((p, other.map(|o| o.0))),
+            }
+        }
+    }
+    assert!(rays > 50, "{rays} rays");
+    assert!(
+        missed.is_empty(),
+        "{} of {rays} rays through the opening miss the mouth interior: {:?}",
+        missed.len(),
+        &missed[..missed.len().min(8)]
+    );
+    assert_eq!(interior, rays);
+
+    // Nowhere else does the interior show, open or at rest: rays over the face outside the lips
+    // meet the skin (or an eyeball) first, so neither teeth nor cavity poke through chin or cheeks.
+    let outer: Vec<glam::Vec2> = head.lips.outer.iter().map(|&v| skin[v as usize].truncate()).collect();
+    let oc = outer.iter().copied().sum::<glam::Vec2>() / outer.len() as f32;
+    let lm = |i: usize| skin[head.landmarks.0[i] as usize];
+    let (x0, x1, y0, y1) = (lm(2).x + 0.8, lm(14).x - 0.8, lm(8).y + 0.6, lm(27).y);
+    let mut poked = Vec::new();
+    let at_rest: Vec<(String, Vec<Vec3>, Vec<[u32; 3]>)> = triangles
+        .iter()
+        .map(|(n, t)| (n.clone(), g.positions_at(n, 0.0), t.clone()))
+        .collect();
+    for (meshes, i) in [&meshes, &at_rest].into_iter().flat_map(|m| (0..=24).map(move |i| (m, i))) {
+        for j in 0..=24 {
+            let p = glam::Vec2::new(x0 + (x1 - x0) * i as f32 / 24.0, y0 + (y1 - y0) * j as f32 / 24.0);
+            if inside(&outer, oc + (p - oc) / 1.15) {
+                continue;
+            }
+            // (Below the jaw line's corners a ray may miss the head altogether.)
+            match first_hit(meshes, p.extend(40.0), -Vec3::Z) {
+                Some((name, _)) if name != "head" && !name.starts_with("eye") => poked.push((p, name)),
+                _ => {}
+            }
+        }
+    }
+    assert!(poked.is_empty(), "the interior shows outside the lips: {:?}", &poked[..poked.len().min(8)]);
+
+    // The lower teeth ride the jaw down; the upper teeth stay on the skull.
+    let centroid = |name: &str, t: f32| {
+        let p = g.positions_at(name, t);
+        p.iter().copied().sum::<Vec3>() / p.len() as f32
+    };
+    let lower = centroid("teeth_lower", last) - centroid("teeth_lower", 0.0);
+    let upper = centroid("teeth_upper", last) - centroid("teeth_upper", 0.0);
+    assert!(lower.y < -1.0, "the lower teeth move {lower} with the open jaw");
+    assert!(upper.length() < 1e-4, "the upper teeth move {upper}");
+    // They keep their distance to the chin (landmark 8), which the jaw carries too.
+    let chin_id = head.landmarks.0[8] as usize;
+    let gap = |t: f32| (g.positions_at("head", t)[chin_id] - centroid("teeth_lower", t)).length();
+    assert!(
+        (gap(last) - gap(0.0)).abs() < 0.5,
+        "lower teeth to chin {} cm at rest, {} cm open",
+        gap(0.0),
+        gap(last)
+    );
+    validate_clean(&[dir.join("face.glb")]);
+}
+
+#[test]
+fn the_gltf_colours_are_the_heads_linear_vertex_colours() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = scratch("colours");
+    let out = animate(
+        &dir,
+        &["--aus", "1E", "--frames", "2", "--size", "32x32", "--resolution", "2500", "--out", "f", "--gltf", "c.glb", "-q"],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    let g = Gltf::open(&dir.join("c.glb"));
+    let node = g.node("head");
+    let prim = node.mesh().unwrap().primitives().next().unwrap();
+    let r = prim.reader(|b| Some(&g.buffers[b.index()]));
+    let colors: Vec<[f32; 3]> = r.read_colors(0).unwrap().into_rgb_f32().collect();
+    let head = face::generate_head(&face::HeadParams::default(), 2500).unwrap();
+    assert_eq!(colors, head.colors, "COLOR_0 is the head's colours as the renderer draws them");
+    // Linear values: the darkest hair is below 0.03 (its sRGB design value is about 0.13).
+    let darkest = colors.iter().map(|c| c[0]).fold(1.0f32, f32::min);
+    assert!(darkest < 0.03, "darkest red channel {darkest}: not linear");
+    // And the skin's base colour is the linear value of the head's sRGB skin tone.
+    let skin = face::color::srgb_to_linear(face::HeadParams::default().skin_color);
+    let forehead = colors[head.landmarks.0[27] as usize];
+    for c in 0..3 {
+        assert!((forehead[c] - skin[c]).abs() < 0.08, "nasion {forehead:?} vs skin {skin:?}");
+    }
+}

@@ -1,5 +1,5 @@
 //! Drawing a [`Face`] with `tension-render`: shaded skin in the head's vertex colours with its
-//! eyeballs, the arc-lines view, the muscles overlay and the landmarks overlay, through camera
+//! eyeballs and mouth interior, the arc-lines view, the muscles overlay and the landmarks overlay, through camera
 //! presets framed on the face region (the 68 landmarks' bounds enlarged to take in the
 //! forehead), with the head AUs' rigid rotation applied. Used by the `animate` binary and meant for
 //! the vision and editor crates too.
@@ -8,7 +8,8 @@
 //! rotation), so that solving and drawing can run on different threads; [`FaceRenderer::render`]
 //! takes the [`Face`] directly.
 
-use face::{Face, GeneratedHead, Mesh};
+use face::parts::{HeadPart, PartPose, generated_parts};
+use face::{Face, GeneratedHead};
 use glam::{Quat, UVec2, Vec2, Vec3};
 use image::RgbaImage;
 use tension_render::{
@@ -143,40 +144,22 @@ impl std::str::FromStr for FaceStyle {
     }
 }
 
-/// An eyeball to draw with the face: its mesh at rest (world cm), colours, and the centre it turns about.
-#[derive(Clone, Debug)]
-pub struct EyeAsset {
-    /// The eyeball mesh at rest, looking ahead.
-    pub mesh: Mesh,
-    /// Per-vertex linear RGB in 0..1 (sclera, iris, pupil), or `None`.
-    pub colors: Option<Vec<[f32; 3]>>,
-    /// The centre it rotates about with the eye AUs (61-66).
-    pub centre: Vec3,
-}
-
-/// What a head brings for drawing beyond its skin: vertex colours and eyeballs.
+/// What a head brings for drawing beyond its skin: vertex colours and its rigid parts
+/// (eyeballs, teeth, tongue, mouth cavity), placed each frame by the face's rigid status.
 #[derive(Clone, Debug, Default)]
 pub struct FaceAssets {
     /// Per-vertex skin colours (linear RGB, 0..1, as glTF's `COLOR_0`), or `None` for the renderer's skin tone.
     pub colors: Option<Vec<[f32; 3]>>,
-    /// The eyeballs, [right, left] for the generated head; none for most imported heads.
-    pub eyes: Vec<EyeAsset>,
+    /// The rigid parts; none for most imported heads.
+    pub parts: Vec<HeadPart>,
 }
 
 impl FaceAssets {
-    /// The generated head's vertex colours and its two eyeballs.
+    /// The generated head's vertex colours, eyeballs and mouth interior.
     pub fn from_generated(head: &GeneratedHead) -> Self {
         FaceAssets {
             colors: Some(head.colors.clone()),
-            eyes: head
-                .eyes
-                .iter()
-                .map(|e| EyeAsset {
-                    mesh: e.mesh.clone(),
-                    colors: Some(e.colors.clone()),
-                    centre: e.centre,
-                })
-                .collect(),
+            parts: generated_parts(head),
         }
     }
 }
@@ -197,6 +180,8 @@ pub struct FacePose {
     pub head_rotation: Quat,
     /// The eye AUs' rotation (61-66), applied to each eyeball about its centre.
     pub eye_rotation: Quat,
+    /// Where the rigid status puts the parts (jaw, gaze, tongue).
+    pub parts: PartPose,
 }
 
 impl FacePose {
@@ -221,6 +206,7 @@ impl FacePose {
             muscle_activation,
             head_rotation: face.head_rotation(),
             eye_rotation: face.eye_rotation(),
+            parts: PartPose::of(face),
         }
     }
 }
@@ -247,6 +233,7 @@ pub struct FaceRenderer {
     /// Draw the 68 landmarks on top (green dots).
     pub show_landmarks: bool,
     skin: Vec<Vec3>,
+    /// The parts' positions this frame, one after the other.
     eyes: Vec<Vec3>,
     landmarks: Vec<Vec3>,
     segments: Vec<[Vec3; 2]>,
@@ -425,14 +412,10 @@ impl FaceRenderer {
         self.landmarks.clear();
         self.landmarks.extend(pose.landmarks.iter().map(|&p| turn(p)));
         self.eyes.clear();
-        for eye in &self.assets.eyes {
-            let c = eye.centre;
-            self.eyes.extend(
-                eye.mesh
-                    .positions
-                    .iter()
-                    .map(|&p| turn(pose.eye_rotation * (p - c) + c)),
-            );
+        let mut placed = Vec::new();
+        for part in &self.assets.parts {
+            part.place_into(&pose.parts, &mut placed);
+            self.eyes.extend(placed.iter().map(|&p| turn(p)));
         }
         self.segments.clear();
         self.segment_colors.clear();
@@ -455,10 +438,10 @@ impl FaceRenderer {
         }
         scene = scene.with_mesh(skin);
         let mut start = 0;
-        for eye in &self.assets.eyes {
-            let n = eye.mesh.positions.len();
-            let mut m = MeshInput::new(&self.eyes[start..start + n], &eye.mesh.triangles);
-            if let Some(c) = eye.colors.as_ref().filter(|c| c.len() == n) {
+        for part in &self.assets.parts {
+            let n = part.mesh.positions.len();
+            let mut m = MeshInput::new(&self.eyes[start..start + n], &part.mesh.triangles);
+            if let Some(c) = part.colors.as_ref().filter(|c| c.len() == n) {
                 m = m.with_colors(c);
             }
             scene = scene.with_mesh(m);

@@ -688,3 +688,45 @@ fn bad_input_is_a_typed_error_and_writes_nothing() {
     assert!(files_in(&dir).is_empty());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn reimport_reads_the_skin_alone_with_its_colours_and_each_other_mesh_as_a_part() {
+    let dir = scratch("reimport");
+    let mesh = grid(9, 7);
+    let colors = colors(&mesh);
+    let eye = eye();
+    let mut teeth = eye.clone();
+    for p in &mut teeth.positions {
+        *p += Vec3::new(-4.0, -3.0, 0.5);
+    }
+    let tooth_colors = vec![[0.8, 0.78, 0.7]; teeth.vertex_count()];
+    let extra = [
+        ExtraMesh::new("eye_right", &eye, None),
+        ExtraMesh::new("teeth_upper", &teeth, Some(&tooth_colors)),
+    ];
+    let scene = GltfScene {
+        mesh: &mesh,
+        colors: Some(&colors),
+        extra_meshes: &extra,
+        landmarks68: Some(landmarks(&mesh)),
+        ..GltfScene::new(&mesh)
+    };
+    let path = dir.join("head.glb");
+    save(&scene, &path).unwrap();
+    let head = load_gltf(&path).unwrap();
+    // The skin alone: the eyeball and teeth are not merged into it.
+    assert_eq!(head.mesh.vertex_count(), mesh.vertex_count());
+    assert_eq!(head.mesh.triangles, mesh.triangles);
+    assert_eq!(head.landmarks, Some(landmarks(&mesh)));
+    assert_eq!(head.colors.as_deref(), Some(&colors[..]), "COLOR_0 read back as written (linear)");
+    let names: Vec<&str> = head.parts.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["eye_right", "teeth_upper"]);
+    let teeth_read = &head.parts[1];
+    assert_eq!(teeth_read.mesh.triangles, teeth.triangles);
+    for (a, b) in teeth_read.mesh.positions.iter().zip(&teeth.positions) {
+        assert!(a.distance(*b) < 1e-5, "teeth vertex {a} vs {b}");
+    }
+    assert_eq!(teeth_read.colors.as_deref(), Some(&tooth_colors[..]));
+    assert_eq!(head.parts[0].colors, None);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -531,3 +531,50 @@ fn hide_occluded_hides_overlays_behind_the_skin_but_keeps_marks_on_it() {
     assert!(!green(&hidden, back), "the mark on the back of the head is hidden");
     assert!(!green(&hidden, fibre_mid), "the fibre inside the head is hidden");
 }
+
+#[test]
+fn mesh_colours_are_linear_light_encoded_to_srgb_in_the_image() {
+    let Some(mut r) = renderer(96, 32, false) else {
+        return;
+    };
+    // Three flat grey patches facing the camera, linear 0, 0.1 and 0.4, under one orthographic
+    // view: the same light on each, so the image holds srgb(c * light + specular) per patch.
+    let greys = [0.0f32, 0.1, 0.4];
+    let mut positions = Vec::new();
+    let mut triangles = Vec::new();
+    let mut colors = Vec::new();
+    for (k, &g) in greys.iter().enumerate() {
+        let x0 = -3.0 + 2.0 * k as f32;
+        let b = positions.len() as u32;
+        for (x, y) in [(x0, -1.0), (x0 + 1.9, -1.0), (x0 + 1.9, 1.0), (x0, 1.0)] {
+            positions.push(Vec3::new(x, y, 0.0));
+            colors.push([g; 3]);
+        }
+        triangles.extend([[b, b + 1, b + 2], [b, b + 2, b + 3]]);
+    }
+    let scene = Scene::new().with_mesh(MeshInput::new(&positions, &triangles).with_colors(&colors));
+    let camera = Camera::front(Bounds::new(Vec3::ZERO, 3.0)).orthographic();
+    let img = r.render(&scene, &camera, Style::Shaded).unwrap();
+    let size = UVec2::new(96, 32);
+    let linear: Vec<f32> = (0..3)
+        .map(|k| {
+            let at = camera.project(Vec3::new(-2.05 + 2.0 * k as f32, 0.0, 0.0), size).unwrap();
+            let p = pixel_at(&img, at);
+            assert!(p[0] == p[1] && p[1] == p[2], "grey stays grey: {p:?}");
+            tension_render::srgb_to_linear(f32::from(p[0]) / 255.0)
+        })
+        .collect();
+    // Decoded from sRGB, the pixels are linear in the vertex colour: (d(0.4) - d(0)) is four
+    // times (d(0.1) - d(0)). Pixels that held linear values unencoded would break this by far
+    // (decoded, they would give about twelve times instead of four).
+    let ratio = (linear[2] - linear[0]) / (linear[1] - linear[0]);
+    assert!((ratio - 4.0).abs() < 0.15, "ratio {ratio} (decoded {linear:?})");
+    // And the pixel of the 0.4 patch is the sRGB encoding of its linear colour under that light
+    // (the light measured on the 0.1 patch), within two levels.
+    let light = (linear[1] - linear[0]) / 0.1;
+    let expected = 255.0 * tension_render::linear_to_srgb(0.4 * light + linear[0]);
+    let at = camera.project(Vec3::new(1.95, 0.0, 0.0), size).unwrap();
+    let got = f32::from(pixel_at(&img, at)[0]);
+    assert!((got - expected).abs() <= 2.0, "pixel {got}, expected {expected}");
+    assert!(light > 0.5, "the patches are lit ({light})");
+}
