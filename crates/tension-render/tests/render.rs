@@ -449,7 +449,7 @@ fn several_meshes_draw_each_with_its_own_indices() {
     let ball = head::head(8, 12);
     let centre = h.eyes[0] + Vec3::new(0.0, 0.0, 1.0);
     let ball_positions: Vec<Vec3> = ball.positions.iter().map(|p| centre + *p * 0.15).collect();
-    let blue = vec![[0.1, 0.2, 1.0]; ball_positions.len()];
+    let blue = vec![[0.1, 0.2, 1.0].map(tension_render::srgb_to_linear); ball_positions.len()];
     let scene = head_scene(&h).with_mesh(MeshInput::new(&ball_positions, &ball.triangles).with_colors(&blue));
     let cam = Camera::front(bounds());
     let img = r.render(&scene, &cam, Style::Shaded).unwrap();
@@ -560,8 +560,8 @@ fn mesh_colours_are_linear_light_encoded_to_srgb_in_the_image() {
         .map(|k| {
             let at = camera.project(Vec3::new(-2.05 + 2.0 * k as f32, 0.0, 0.0), size).unwrap();
             let p = pixel_at(&img, at);
-            assert!(p[0] == p[1] && p[1] == p[2], "grey stays grey: {p:?}");
-            tension_render::srgb_to_linear(f32::from(p[0]) / 255.0)
+            // The green channel (the shader warms the shadow side a little, mostly in red).
+            tension_render::srgb_to_linear(f32::from(p[1]) / 255.0)
         })
         .collect();
     // Decoded from sRGB, the pixels are linear in the vertex colour: (d(0.4) - d(0)) is four
@@ -574,7 +574,7 @@ fn mesh_colours_are_linear_light_encoded_to_srgb_in_the_image() {
     let light = (linear[1] - linear[0]) / 0.1;
     let expected = 255.0 * tension_render::linear_to_srgb(0.4 * light + linear[0]);
     let at = camera.project(Vec3::new(1.95, 0.0, 0.0), size).unwrap();
-    let got = f32::from(pixel_at(&img, at)[0]);
+    let got = f32::from(pixel_at(&img, at)[1]);
     assert!((got - expected).abs() <= 2.0, "pixel {got}, expected {expected}");
     assert!(light > 0.5, "the patches are lit ({light})");
 }

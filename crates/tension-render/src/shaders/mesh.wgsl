@@ -72,7 +72,8 @@ fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
     let scatter = vec3<f32>(0.07, 0.025, 0.015) * (1.0 - key) * key * 4.0;
     let diffuse = in.color * (sky + 0.78 * key + 0.22 * fill) + scatter * in.color;
     let h = normalize(frame.key_dir.xyz + to_eye);
-    let spec = 0.09 * pow(max(dot(n, h), 0.0), 28.0) * min(key * 4.0, 1.0);
+    // In linear light: 0.03 shows about as 0.09 did added to display values.
+    let spec = 0.03 * pow(max(dot(n, h), 0.0), 28.0) * min(key * 4.0, 1.0);
     let rgb = clamp(diffuse + vec3<f32>(spec), vec3<f32>(0.0), vec3<f32>(1.0));
     return vec4<f32>(linear_to_srgb(rgb), 1.0);
 }

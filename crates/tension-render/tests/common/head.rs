@@ -57,7 +57,8 @@ pub(crate) fn head(rings: u32, segments: u32) -> Head {
             } else {
                 SKIN
             };
-            colors.push(color);
+            // Designed as displayed (sRGB); meshes take linear colours.
+            colors.push(color.map(tension_render::srgb_to_linear));
         }
     }
     let mut triangles = Vec::new();
