@@ -219,17 +219,30 @@ pub fn authoring(
         }
         out_parts.push(content);
     }
-    let morphs: Vec<MorphTarget> = targets
+    // The skin's targets: those that move it (gaze and tongue shapes live on their parts only).
+    let on_skin: Vec<usize> = (0..targets.len())
+        .filter(|&k| {
+            targets[k]
+                .positions
+                .iter()
+                .zip(&base.positions)
+                .any(|(a, b)| a.distance(*b) > STILL_CM)
+        })
+        .collect();
+    let morphs: Vec<MorphTarget> = on_skin
         .iter()
-        .map(|t| MorphTarget {
-            name: t.name.clone(),
-            positions: t.positions.clone(),
+        .map(|&k| MorphTarget {
+            name: targets[k].name.clone(),
+            positions: targets[k].positions.clone(),
         })
         .collect();
     let animation = animation.zip(weights).map(|((name, times, _), weights)| WeightsAnimation {
         name: name.to_string(),
         times_s: times.to_vec(),
-        weights,
+        weights: weights
+            .iter()
+            .map(|key| on_skin.iter().map(|&k| key[k]).collect())
+            .collect(),
     });
     GltfContent {
         base,

@@ -200,28 +200,19 @@ fn exact_playback_matches_every_solved_frame() {
 }
 
 #[test]
-fn authoring_mode_blends_per_au_targets_and_exact_is_the_default() {
+fn without_a_mode_the_gltf_is_the_exact_playback() {
     if !gpu_available() {
         return;
     }
     let dir = scratch("modes");
-    for (mode, file) in [("authoring", "authoring.glb"), ("exact", "exact.glb")] {
-        let out = animate(
-            &dir,
-            &[
-                "--aus", "12E", "--frames", "4", "--size", "32x32", "--resolution", "2000", "--out", mode,
-                "--gltf", file, "--gltf-mode", mode, "-q",
-            ],
-        );
-        assert!(out.status.success(), "{}", text(&out));
-    }
-    let authoring = Gltf::open(&dir.join("authoring.glb"));
-    let names: Vec<String> = authoring.target_names().into_iter().map(|(_, n)| n).collect();
-    assert!(names.iter().any(|n| n == "AU12_L") && names.iter().any(|n| n == "mouthSmileLeft"));
-    let exact = Gltf::open(&dir.join("exact.glb"));
+    let out = animate(
+        &dir,
+        &["--aus", "12E", "--frames", "4", "--size", "32x32", "--resolution", "2000", "--out", "f", "--gltf", "e.glb", "-q"],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    let exact = Gltf::open(&dir.join("e.glb"));
     let names: Vec<String> = exact.target_names().into_iter().map(|(_, n)| n).collect();
     assert!(!names.is_empty() && names.iter().all(|n| n.starts_with("frame_")), "{names:?}");
-    validate_clean(&[dir.join("authoring.glb"), dir.join("exact.glb")]);
 }
 
 /// The first mesh a ray from `origin` along `dir` meets: (node name, distance).
@@ -402,4 +393,58 @@ fn the_gltf_colours_are_the_heads_linear_vertex_colours() {
     for c in 0..3 {
         assert!((forehead[c] - skin[c]).abs() < 0.08, "nasion {forehead:?} vs skin {skin:?}");
     }
+}
+
+#[test]
+fn the_authoring_glb_has_per_au_targets_and_all_52_arkit_names_each_moving_something() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = scratch("arkit");
+    let out = animate(
+        &dir,
+        &[
+            "--aus", "12E", "--frames", "2", "--size", "32x32", "--resolution", "2000", "--out", "f", "--gltf",
+            "arkit.glb", "--gltf-mode", "authoring", "-q",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    let g = Gltf::open(&dir.join("arkit.glb"));
+    // The largest delta (cm) of every (mesh, target name).
+    let mut moves: Vec<(String, String, f32)> = Vec::new();
+    for node in g.doc.nodes() {
+        let Some(mesh) = node.mesh() else { continue };
+        let Some(extras) = mesh.extras() else { continue };
+        let v: serde_json::Value = serde_json::from_str(extras.get()).unwrap();
+        let names: Vec<String> = v["targetNames"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|n| n.as_str().unwrap().to_string())
+            .collect();
+        let prim = mesh.primitives().next().unwrap();
+        let reader = prim.reader(|b| Some(&g.buffers[b.index()]));
+        for (name, (pos, _, _)) in names.iter().zip(reader.read_morph_targets()) {
+            let largest = pos.unwrap().map(|d| Vec3::from(d).length() * 100.0).fold(0.0f32, f32::max);
+            moves.push((node.name().unwrap_or("").to_string(), name.clone(), largest));
+        }
+    }
+    for b in facs::Blendshape::ALL {
+        let on: Vec<&(String, String, f32)> = moves.iter().filter(|m| m.1 == b.name()).collect();
+        assert!(!on.is_empty(), "no morph target named {}", b.name());
+        let most = on.iter().map(|m| m.2).fold(0.0f32, f32::max);
+        assert!(most > 0.05, "{} moves nothing ({most} cm at most on {:?})", b.name(), on);
+    }
+    assert_eq!(facs::Blendshape::ALL.len(), 52);
+    // Gaze turns the eyeballs, the tongue shows on the tongue, the jaw slides carry the teeth.
+    let on = |mesh: &str, name: &str| moves.iter().any(|m| m.0 == mesh && m.1 == name && m.2 > 0.05);
+    assert!(on("eye_left", "eyeLookUpLeft") && !on("eye_right", "eyeLookUpLeft"));
+    assert!(on("eye_right", "eyeLookInRight"));
+    assert!(on("tongue", "tongueOut"));
+    assert!(on("teeth_lower", "jawForward") && on("head", "jawForward"));
+    assert!(on("teeth_lower", "jawOpen") && !on("teeth_upper", "jawOpen"));
+    assert!(on("head", "cheekPuff"));
+    // And the per-AU targets of authoring.
+    assert!(on("head", "AU12_L") && on("head", "AU12_R") && on("teeth_lower", "AU27"));
+    validate_clean(&[dir.join("arkit.glb")]);
 }

@@ -54,6 +54,10 @@ pub struct PartPose {
     pub jaw_pivot: Vec3,
     /// The jaw's turn about that point.
     pub jaw_rotation: Quat,
+    /// The jaw's slide after its turn (protrusion, sideways shift), cm. The rig's hinge has no
+    /// slide, so [`PartPose::of`] leaves it at zero; the ARKit `jawForward`, `jawLeft` and
+    /// `jawRight` shapes set it.
+    pub jaw_offset_cm: Vec3,
     /// Each eye's turn about its centre, [right, left].
     pub eye_rotation: [Quat; 2],
     /// Tongue show, 0..=1.
@@ -65,6 +69,7 @@ impl PartPose {
     pub const REST: PartPose = PartPose {
         jaw_pivot: Vec3::ZERO,
         jaw_rotation: Quat::IDENTITY,
+        jaw_offset_cm: Vec3::ZERO,
         eye_rotation: [Quat::IDENTITY; 2],
         tongue_out: 0.0,
     };
@@ -80,16 +85,31 @@ impl PartPose {
                 pose.jaw_rotation = Quat::from_axis_angle(body.hinge.axis.normalize_or(Vec3::X), angle);
             }
         }
-        let gaze = face.eye_rotation();
-        pose.eye_rotation = [gaze; 2];
+        let r = face.rigid_status();
+        pose.eye_rotation = [0, 1].map(|eye| gaze(r.eyes_yaw, r.eyes_pitch, r.eyes_vergence, eye));
         pose.tongue_out = face.rigid_status().tongue_out.clamp(0.0, 1.0);
         pose
     }
 
     /// Where the jaw puts a point at rest position `p`.
     pub fn on_jaw(&self, p: Vec3) -> Vec3 {
-        self.jaw_pivot + self.jaw_rotation * (p - self.jaw_pivot)
+        self.jaw_pivot + self.jaw_rotation * (p - self.jaw_pivot) + self.jaw_offset_cm
     }
+}
+
+/// Degrees of gaze turn at a gaze status of 1 (FACS 61-64 at E, ARKit `eyeLook*` at 1).
+pub const GAZE_DEG: f32 = 30.0;
+
+/// The turn of eye `eye` (0 right, 1 left) for a gaze `yaw` (positive towards the subject's
+/// left), `pitch` (positive up) and `vergence` (positive crossing), each 1 at [`GAZE_DEG`]
+/// (vergence at half of it per eye).
+pub fn gaze(yaw: f32, pitch: f32, vergence: f32, eye: usize) -> Quat {
+    let r = GAZE_DEG.to_radians();
+    // Crossing turns the right eye (at -x) towards +x and the left one towards -x.
+    let inward = if eye == 0 { 1.0 } else { -1.0 };
+    let yaw = (yaw + 0.5 * vergence * inward) * r;
+    // A positive turn about +x takes +z towards -y (down): up is the negative turn.
+    Quat::from_rotation_y(yaw) * Quat::from_rotation_x(-pitch * r)
 }
 
 impl HeadPart {

@@ -90,10 +90,11 @@ impl MouthInterior {
         );
         let cavity_upper = merge(&[dome, curtain]);
         let cavity_lower = ellipsoid_band(centre, radii * 0.95, rings, -1.0, 0.45, open_z);
-        let teeth_upper = teeth(&arch, arch_front, arch_half, (s.y - 0.05, s.y + 0.95), 10, true);
-        let teeth_lower = teeth(&arch, arch_front - 0.25, 0.92 * arch_half, (s.y - 0.95, s.y - 0.12), 10, false);
+        let teeth_upper = teeth(&arch, arch_front, arch_half, (s.y - 0.3, s.y + 0.75), 10, true);
+        // The lower arch behind the upper one (the overbite), so the two rows never cross.
+        let teeth_lower = teeth(&arch, arch_front - 0.6, 0.9 * arch_half, (s.y - 1.0, s.y - 0.15), 10, false);
         let tongue = ellipsoid(
-            Vec3::new(0.0, s.y - 0.85, arch_front - 2.9),
+            Vec3::new(0.0, s.y - 0.85, arch_front - 3.3),
             Vec3::new(0.78 * w, 0.55, 2.05),
             rings,
         );

@@ -67,10 +67,12 @@ fn fs_main(in: Varyings) -> @location(0) vec4<f32> {
     }
     let key = wrapped(n, frame.key_dir.xyz, 0.25);
     let fill = wrapped(n, frame.fill_dir.xyz, 0.5);
-    let sky = mix(0.14, 0.26, 0.5 + 0.5 * n.y);
+    // In linear light the ambient is small and the key carries the relief (as 0.14-0.26 ambient
+    // and a 0.78 key did on display values).
+    let sky = mix(0.04, 0.10, 0.5 + 0.5 * n.y);
     // Warm the shadow side a little: the red that scattering carries round the terminator.
     let scatter = vec3<f32>(0.07, 0.025, 0.015) * (1.0 - key) * key * 4.0;
-    let diffuse = in.color * (sky + 0.78 * key + 0.22 * fill) + scatter * in.color;
+    let diffuse = in.color * (sky + 0.95 * key + 0.25 * fill) + scatter * in.color;
     let h = normalize(frame.key_dir.xyz + to_eye);
     // In linear light: 0.03 shows about as 0.09 did added to display values.
     let spec = 0.03 * pow(max(dot(n, h), 0.0), 28.0) * min(key * 4.0, 1.0);
