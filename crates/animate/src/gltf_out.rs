@@ -4,7 +4,8 @@
 //!   absolute morph target of the skin (and of each moving part: lower teeth, tongue, the
 //!   cavity's bowl, the eyeballs), weighted 1 at its key and 0 elsewhere, so a player that
 //!   interpolates weights linearly shows at each frame's time exactly the solved frame; frames
-//!   that the blend of their neighbours reproduces within [`PLAYBACK_TOLERANCE_CM`] are not keys.
+//!   that the blend of their neighbours reproduces within [`PLAYBACK_TOLERANCE_CM`] are not keys,
+//!   and vertices within [`STILL_CM`] of rest are stored at rest (sparse deltas).
 //! - [`GltfMode::Authoring`]: one target per AU and side and per ARKit name, baked from neutral,
 //!   and an animation that blends the AU targets linearly by intensity (an approximation of the
 //!   solved frames: the physics' masking is not linear).
@@ -20,11 +21,13 @@ use face_render::FacePose;
 use facs::AuIntensities;
 
 /// How far (cm) a frame may be from the blend of its neighbouring keys and still be left out of
-/// the keys in [`GltfMode::Exact`]: a tenth of the 0.01 cm that playback is tested to.
-pub const PLAYBACK_TOLERANCE_CM: f32 = 0.001;
+/// the keys in [`GltfMode::Exact`]; with [`STILL_CM`] at most 0.006 cm in all, within the
+/// 0.01 cm that playback is tested to.
+pub const PLAYBACK_TOLERANCE_CM: f32 = 0.004;
 
-/// A vertex that moves less than this (cm) counts as at rest.
-const STILL_CM: f32 = 1e-5;
+/// A vertex that moves less than this (cm) counts as at rest: in exact mode it is written at
+/// rest (so deltas are sparse), adding at most this to [`PLAYBACK_TOLERANCE_CM`].
+pub const STILL_CM: f32 = 0.002;
 
 /// The two kinds of glTF `animate` writes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -236,14 +239,16 @@ pub fn authoring(
             positions: targets[k].positions.clone(),
         })
         .collect();
-    let animation = animation.zip(weights).map(|((name, times, _), weights)| WeightsAnimation {
-        name: name.to_string(),
-        times_s: times.to_vec(),
-        weights: weights
-            .iter()
-            .map(|key| on_skin.iter().map(|&k| key[k]).collect())
-            .collect(),
-    });
+    let animation = animation
+        .zip(weights)
+        .map(|((name, times, _), weights)| WeightsAnimation {
+            name: name.to_string(),
+            times_s: times.to_vec(),
+            weights: weights
+                .iter()
+                .map(|key| on_skin.iter().map(|&k| key[k]).collect())
+                .collect(),
+        });
     GltfContent {
         base,
         colors,

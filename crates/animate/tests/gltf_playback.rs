@@ -142,7 +142,10 @@ fn validate_clean(files: &[PathBuf]) {
         .output()
         .is_ok_and(|o| o.status.success());
     if !node || !package.is_dir() {
-        assert!(!required, "TENSION_REQUIRE_GLTF_VALIDATOR=1 but the validator is missing");
+        assert!(
+            !required,
+            "TENSION_REQUIRE_GLTF_VALIDATOR=1 but the validator is missing"
+        );
         println!("skipped: gltf-validator not installed");
         return;
     }
@@ -173,8 +176,21 @@ fn exact_playback_matches_every_solved_frame() {
     let out = animate(
         &dir,
         &[
-            "--aus", "6+12E", "--frames", "14", "--size", "48x48", "--resolution", "2500", "--out", "f",
-            "--obj-dir", "objs", "--gltf", "face.glb", "-q",
+            "--aus",
+            "6+12E",
+            "--frames",
+            "14",
+            "--size",
+            "48x48",
+            "--resolution",
+            "2500",
+            "--out",
+            "f",
+            "--obj-dir",
+            "objs",
+            "--gltf",
+            "face.glb",
+            "-q",
         ],
     );
     assert!(out.status.success(), "{}", text(&out));
@@ -191,7 +207,11 @@ fn exact_playback_matches_every_solved_frame() {
             .map(|(a, b)| a.distance(*b))
             .fold(0.0f32, f32::max);
         assert!(worst <= 0.01, "frame {i}: played {worst} cm from the solved frame");
-        let moved = solved.iter().zip(&rest).map(|(a, b)| a.distance(*b)).fold(0.0f32, f32::max);
+        let moved = solved
+            .iter()
+            .zip(&rest)
+            .map(|(a, b)| a.distance(*b))
+            .fold(0.0f32, f32::max);
         largest_motion = largest_motion.max(moved);
     }
     // The smile really moves the face, so matching is not trivially met.
@@ -207,12 +227,29 @@ fn without_a_mode_the_gltf_is_the_exact_playback() {
     let dir = scratch("modes");
     let out = animate(
         &dir,
-        &["--aus", "12E", "--frames", "4", "--size", "32x32", "--resolution", "2000", "--out", "f", "--gltf", "e.glb", "-q"],
+        &[
+            "--aus",
+            "12E",
+            "--frames",
+            "4",
+            "--size",
+            "32x32",
+            "--resolution",
+            "2000",
+            "--out",
+            "f",
+            "--gltf",
+            "e.glb",
+            "-q",
+        ],
     );
     assert!(out.status.success(), "{}", text(&out));
     let exact = Gltf::open(&dir.join("e.glb"));
     let names: Vec<String> = exact.target_names().into_iter().map(|(_, n)| n).collect();
-    assert!(!names.is_empty() && names.iter().all(|n| n.starts_with("frame_")), "{names:?}");
+    assert!(
+        !names.is_empty() && names.iter().all(|n| n.starts_with("frame_")),
+        "{names:?}"
+    );
 }
 
 /// The first mesh a ray from `origin` along `dir` meets: (node name, distance).
@@ -265,8 +302,19 @@ fn an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it() {
     let out = animate(
         &dir,
         &[
-            "--aus", "27E", "--frames", "6", "--size", "48x48", "--resolution", "2500", "--out", "f", "--gltf",
-            "face.glb", "-q",
+            "--aus",
+            "27E",
+            "--frames",
+            "6",
+            "--size",
+            "48x48",
+            "--resolution",
+            "2500",
+            "--out",
+            "f",
+            "--gltf",
+            "face.glb",
+            "-q",
         ],
     );
     assert!(out.status.success(), "{}", text(&out));
@@ -287,7 +335,9 @@ fn an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it() {
     let skin = &meshes.iter().find(|m| m.0 == "head").unwrap().1;
     let lip: Vec<glam::Vec2> = head.lips.inner.iter().map(|&v| skin[v as usize].truncate()).collect();
     let centre = lip.iter().copied().sum::<glam::Vec2>() / lip.len() as f32;
-    let (lo, hi) = lip.iter().fold((glam::Vec2::MAX, glam::Vec2::MIN), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
+    let (lo, hi) = lip.iter().fold((glam::Vec2::MAX, glam::Vec2::MIN), |(lo, hi), p| {
+        (lo.min(*p), hi.max(*p))
+    });
     assert!(hi.y - lo.y > 1.5, "27E opens the lips {} cm", hi.y - lo.y);
     let (mut rays, mut interior) = (0, 0);
     let mut missed = Vec::new();
@@ -330,7 +380,10 @@ fn an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it() {
         .iter()
         .map(|(n, t)| (n.clone(), g.positions_at(n, 0.0), t.clone()))
         .collect();
-    for (meshes, i) in [&meshes, &at_rest].into_iter().flat_map(|m| (0..=24).map(move |i| (m, i))) {
+    for (meshes, i) in [&meshes, &at_rest]
+        .into_iter()
+        .flat_map(|m| (0..=24).map(move |i| (m, i)))
+    {
         for j in 0..=24 {
             let p = glam::Vec2::new(x0 + (x1 - x0) * i as f32 / 24.0, y0 + (y1 - y0) * j as f32 / 24.0);
             if inside(&outer, oc + (p - oc) / 1.15) {
@@ -343,7 +396,11 @@ fn an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it() {
             }
         }
     }
-    assert!(poked.is_empty(), "the interior shows outside the lips: {:?}", &poked[..poked.len().min(8)]);
+    assert!(
+        poked.is_empty(),
+        "the interior shows outside the lips: {:?}",
+        &poked[..poked.len().min(8)]
+    );
 
     // The lower teeth ride the jaw down; the upper teeth stay on the skull.
     let centroid = |name: &str, t: f32| {
@@ -374,7 +431,21 @@ fn the_gltf_colours_are_the_heads_linear_vertex_colours() {
     let dir = scratch("colours");
     let out = animate(
         &dir,
-        &["--aus", "1E", "--frames", "2", "--size", "32x32", "--resolution", "2500", "--out", "f", "--gltf", "c.glb", "-q"],
+        &[
+            "--aus",
+            "1E",
+            "--frames",
+            "2",
+            "--size",
+            "32x32",
+            "--resolution",
+            "2500",
+            "--out",
+            "f",
+            "--gltf",
+            "c.glb",
+            "-q",
+        ],
     );
     assert!(out.status.success(), "{}", text(&out));
     let g = Gltf::open(&dir.join("c.glb"));
@@ -383,7 +454,10 @@ fn the_gltf_colours_are_the_heads_linear_vertex_colours() {
     let r = prim.reader(|b| Some(&g.buffers[b.index()]));
     let colors: Vec<[f32; 3]> = r.read_colors(0).unwrap().into_rgb_f32().collect();
     let head = face::generate_head(&face::HeadParams::default(), 2500).unwrap();
-    assert_eq!(colors, head.colors, "COLOR_0 is the head's colours as the renderer draws them");
+    assert_eq!(
+        colors, head.colors,
+        "COLOR_0 is the head's colours as the renderer draws them"
+    );
     // Linear values: the darkest hair is below 0.03 (its sRGB design value is about 0.13).
     let darkest = colors.iter().map(|c| c[0]).fold(1.0f32, f32::min);
     assert!(darkest < 0.03, "darkest red channel {darkest}: not linear");
@@ -391,7 +465,10 @@ fn the_gltf_colours_are_the_heads_linear_vertex_colours() {
     let skin = face::color::srgb_to_linear(face::HeadParams::default().skin_color);
     let forehead = colors[head.landmarks.0[27] as usize];
     for c in 0..3 {
-        assert!((forehead[c] - skin[c]).abs() < 0.08, "nasion {forehead:?} vs skin {skin:?}");
+        assert!(
+            (forehead[c] - skin[c]).abs() < 0.08,
+            "nasion {forehead:?} vs skin {skin:?}"
+        );
     }
 }
 
@@ -404,8 +481,21 @@ fn the_authoring_glb_has_per_au_targets_and_all_52_arkit_names_each_moving_somet
     let out = animate(
         &dir,
         &[
-            "--aus", "12E", "--frames", "2", "--size", "32x32", "--resolution", "2000", "--out", "f", "--gltf",
-            "arkit.glb", "--gltf-mode", "authoring", "-q",
+            "--aus",
+            "12E",
+            "--frames",
+            "2",
+            "--size",
+            "32x32",
+            "--resolution",
+            "2000",
+            "--out",
+            "f",
+            "--gltf",
+            "arkit.glb",
+            "--gltf-mode",
+            "authoring",
+            "-q",
         ],
     );
     assert!(out.status.success(), "{}", text(&out));
@@ -425,7 +515,10 @@ fn the_authoring_glb_has_per_au_targets_and_all_52_arkit_names_each_moving_somet
         let prim = mesh.primitives().next().unwrap();
         let reader = prim.reader(|b| Some(&g.buffers[b.index()]));
         for (name, (pos, _, _)) in names.iter().zip(reader.read_morph_targets()) {
-            let largest = pos.unwrap().map(|d| Vec3::from(d).length() * 100.0).fold(0.0f32, f32::max);
+            let largest = pos
+                .unwrap()
+                .map(|d| Vec3::from(d).length() * 100.0)
+                .fold(0.0f32, f32::max);
             moves.push((node.name().unwrap_or("").to_string(), name.clone(), largest));
         }
     }
@@ -433,7 +526,12 @@ fn the_authoring_glb_has_per_au_targets_and_all_52_arkit_names_each_moving_somet
         let on: Vec<&(String, String, f32)> = moves.iter().filter(|m| m.1 == b.name()).collect();
         assert!(!on.is_empty(), "no morph target named {}", b.name());
         let most = on.iter().map(|m| m.2).fold(0.0f32, f32::max);
-        assert!(most > 0.05, "{} moves nothing ({most} cm at most on {:?})", b.name(), on);
+        assert!(
+            most > 0.05,
+            "{} moves nothing ({most} cm at most on {:?})",
+            b.name(),
+            on
+        );
     }
     assert_eq!(facs::Blendshape::ALL.len(), 52);
     // Gaze turns the eyeballs, the tongue shows on the tongue, the jaw slides carry the teeth.

@@ -23,8 +23,7 @@ mod font;
 mod sheet;
 
 pub use face_renderer::{
-    FaceAssets, FacePose, FaceRenderer, FaceStyle, RenderedFrame, UnknownName, View, face_framing,
-    muscle_color,
+    FaceAssets, FacePose, FaceRenderer, FaceStyle, RenderedFrame, UnknownName, View, face_framing, muscle_color,
 };
 pub use font::{GLYPH_HEIGHT, GLYPH_WIDTH, draw_text, text_height, text_width};
 pub use sheet::{SheetLayout, contact_sheet, thumbnail};

@@ -22,8 +22,8 @@ pub mod rig;
 pub use error::{ExportError, HeadError, ImportError, LandmarkError, Place};
 pub use export::{save_obj, write_obj};
 pub use head::{
-    Carrier, EyeLids, EyeRegion, Eyeball, GeneratedHead, HeadParams, JawHinge, LipContours, MAX_RESOLUTION, MIN_RESOLUTION,
-    MouthInterior, MouthPart, Region, generate_head,
+    Carrier, EyeLids, EyeRegion, Eyeball, GeneratedHead, HeadParams, JawHinge, LipContours, MAX_RESOLUTION,
+    MIN_RESOLUTION, MouthInterior, MouthPart, Region, generate_head,
 };
 pub use import::{ImportedHead, ImportedPart, load_gltf, load_head, load_landmarks_json, load_obj, parse_obj};
 pub use landmarks::Landmarks68;

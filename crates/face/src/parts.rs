@@ -80,7 +80,9 @@ impl PartPose {
         let mut pose = PartPose::REST;
         if let Some(jaw) = face.rig().jaw_body {
             let bodies = face.solver().net().bodies();
-            if let (Some(body), Some(&angle)) = (bodies.get(jaw as usize), face.solver().hinge_angles().get(jaw as usize)) {
+            if let (Some(body), Some(&angle)) =
+                (bodies.get(jaw as usize), face.solver().hinge_angles().get(jaw as usize))
+            {
                 pose.jaw_pivot = body.hinge.pivot;
                 pose.jaw_rotation = Quat::from_axis_angle(body.hinge.axis.normalize_or(Vec3::X), angle);
             }

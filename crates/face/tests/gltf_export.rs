@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use face::export::gltf::{
-    ExtraMesh, GltfExportError, GltfScene, MorphTarget, WeightsAnimation, glb_bytes, save, save_glb, save_gltf, write_glb,
+    ExtraMesh, GltfExportError, GltfScene, MorphTarget, WeightsAnimation, glb_bytes, save, save_glb, save_gltf,
+    write_glb,
 };
 use face::{HeadParams, Landmarks68, Mesh, compute_normals, generate_head, load_gltf};
 use glam::{Vec2, Vec3};
@@ -224,11 +225,10 @@ fn glb_reads_back_with_targets_animation_colours_and_landmarks() {
         compute_normals(&target.positions, &mesh.triangles, &mut target_normals);
         let normal_deltas: Vec<Vec3> = normals.unwrap().map(Vec3::from).collect();
         for (v, delta) in normal_deltas.iter().enumerate() {
-            assert_close(
-                *delta,
-                target_normals[v] - base_normals[v],
-                &format!("{} NORMAL[{v}]", target.name),
-            );
+            // Turns below 1e-4 are written as none (so the deltas stay sparse).
+            let expected = target_normals[v] - base_normals[v];
+            let expected = if expected.length() < 1e-4 { Vec3::ZERO } else { expected };
+            assert_close(*delta, expected, &format!("{} NORMAL[{v}]", target.name));
         }
     }
     assert_eq!(read_targets, 3);
@@ -718,7 +718,11 @@ fn reimport_reads_the_skin_alone_with_its_colours_and_each_other_mesh_as_a_part(
     assert_eq!(head.mesh.vertex_count(), mesh.vertex_count());
     assert_eq!(head.mesh.triangles, mesh.triangles);
     assert_eq!(head.landmarks, Some(landmarks(&mesh)));
-    assert_eq!(head.colors.as_deref(), Some(&colors[..]), "COLOR_0 read back as written (linear)");
+    assert_eq!(
+        head.colors.as_deref(),
+        Some(&colors[..]),
+        "COLOR_0 read back as written (linear)"
+    );
     let names: Vec<&str> = head.parts.iter().map(|p| p.name.as_str()).collect();
     assert_eq!(names, ["eye_right", "teeth_upper"]);
     let teeth_read = &head.parts[1];

@@ -558,7 +558,9 @@ fn mesh_colours_are_linear_light_encoded_to_srgb_in_the_image() {
     let size = UVec2::new(96, 32);
     let linear: Vec<f32> = (0..3)
         .map(|k| {
-            let at = camera.project(Vec3::new(-2.05 + 2.0 * k as f32, 0.0, 0.0), size).unwrap();
+            let at = camera
+                .project(Vec3::new(-2.05 + 2.0 * k as f32, 0.0, 0.0), size)
+                .unwrap();
             let p = pixel_at(&img, at);
             // The green channel (the shader warms the shadow side a little, mostly in red).
             tension_render::srgb_to_linear(f32::from(p[1]) / 255.0)

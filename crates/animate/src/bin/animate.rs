@@ -17,9 +17,9 @@ use tension_core::BackendChoice;
 
 use animate::animation::{DEFAULT_RESOLUTION, FramePlan, load_timeline_with, parse_aus, solve_plan};
 use animate::fig4;
+use animate::gltf_out;
 use animate::output::OutputSet;
 use animate::pipeline::{FrameOutputs, export_frames, landmarks_json, write_atomic};
-use animate::gltf_out;
 use face::export::bake::{bake_pose_count, bake_targets};
 use face::parts::HeadPart;
 use face::rig::{MuscleLayout, RigConfig, RigInput};

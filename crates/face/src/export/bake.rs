@@ -261,7 +261,10 @@ fn kinematic_targets(
         .iter()
         .zip(&normals)
         .map(|(&p, &n)| {
-            let bump: f32 = centres.iter().map(|c| (-((p - *c).length() / radius).powi(2)).exp()).sum();
+            let bump: f32 = centres
+                .iter()
+                .map(|c| (-((p - *c).length() / radius).powi(2)).exp())
+                .sum();
             let off_lips = smooth((p - mouth).length() / lips_radius.max(1e-3));
             p + n * (CHEEK_PUFF_CM * scale * bump.min(1.0) * off_lips)
         })

@@ -1,25 +1,30 @@
 //! glTF 2.0 export for other engines: the skin with morph targets (position and normal deltas),
-//! a `weights` animation that plays them, vertex colours, extra meshes such as the eyeballs,
-//! and the 68 landmarks in the mesh's extras.
+//! a `weights` animation that plays them, vertex colours, extra meshes such as the eyeballs and
+//! the mouth interior (with morph targets of their own), and the 68 landmarks in the mesh's extras.
 //!
 //! Layout of the written document:
 //!
-//! - one scene; node 0 holds the skin (mesh 0, named `head`), then one node per extra mesh;
+//! - one scene; node 0 holds the skin (mesh 0, named `head`), then one node per extra mesh
+//!   (eyeballs, teeth, tongue, mouth cavity), named as the mesh;
 //! - positions and their morph deltas are in metres, glTF's unit (the meshes given are in this
 //!   crate's centimetres and are scaled by [`METRES_PER_CM`]), so a head is 0.29 m tall in
 //!   Blender or three.js;
-//! - mesh 0 has one triangle primitive with `POSITION`, `NORMAL`, `TEXCOORD_0` (when the mesh
-//!   has uvs, written as stored) and `COLOR_0` (float `VEC3`, when colours are given); its morph
-//!   targets hold `POSITION` deltas (target − base) and `NORMAL` deltas (area-weighted normals of
-//!   the target minus those of the base), its default `weights` are zeros, and its `extras` are
-//!   `{"targetNames": [...], "landmarks68": [...]}` (the names as three.js, Blender and Babylon
-//!   read them; the landmarks as [`crate::load_gltf`] reads them back);
+//! - every mesh has one triangle primitive with `POSITION`, `NORMAL`, `TEXCOORD_0` (when the
+//!   mesh has uvs, written as stored) and `COLOR_0` (float `VEC3`, linear RGB as glTF defines
+//!   it, when colours are given); its morph targets hold `POSITION` deltas (target − base) and
+//!   `NORMAL` deltas (area-weighted normals of the target minus those of the base, zero below
+//!   1e-4), stored as
+//!   sparse accessors (only the vertices that change) where fewer than half change; its default
+//!   `weights` are zeros, and its `extras` hold `{"targetNames": [...]}` (the names as three.js,
+//!   Blender and Babylon read them); the skin's also `"landmarks68": [...]` (as
+//!   [`crate::load_gltf`] reads them back);
 //! - indices are `u16` when every vertex id fits (below 65535, the primitive-restart value),
 //!   otherwise `u32`;
-//! - the animation has one `LINEAR` sampler on node 0's `weights`: input = key times (s),
-//!   output = keys × targets weights;
-//! - every accessor has its own tightly packed buffer view (no `byteStride`), each starting on a
-//!   4-byte boundary, all in one buffer: the GLB `BIN` chunk, or a base64 `data:` URI in `.gltf`.
+//! - the animation has one `LINEAR` sampler per animated mesh, on its node's `weights`, all with
+//!   one input (key times, s); each output is keys × targets weights, sparse where mostly zero;
+//! - every dense accessor has its own tightly packed buffer view (no `byteStride`), each
+//!   starting on a 4-byte boundary, all in one buffer: the GLB `BIN` chunk, or a base64 `data:`
+//!   URI in `.gltf`.
 //!
 //! Everything is validated and built in memory before a byte is written, so an invalid scene
 //! writes nothing; [`save_glb`], [`save_gltf`] and [`save`] also write atomically (temporary
@@ -311,6 +316,8 @@ pub enum GltfExportError {
     Save(#[from] ExportError),
 }
 
+/// Normal deltas shorter than this are written as zero.
+const NORMAL_STILL: f32 = 1e-4;
 /// The skin mesh's name in the file.
 const HEAD_NAME: &str = "head";
 /// glTF constants.
@@ -507,7 +514,16 @@ fn morph_targets(bin: &mut Bin, mesh: &Mesh, targets: &[MorphTarget]) -> Value {
             .map(|(t, b)| (*t - *b) * METRES_PER_CM)
             .collect();
         compute_normals(&target.positions, &mesh.triangles, &mut target_normals);
-        let normal_deltas: Vec<Vec3> = target_normals.iter().zip(&base_normals).map(|(t, b)| *t - *b).collect();
+        // A normal that turns by less than 1e-4 rad (invisible) is stored unchanged, so the
+        // normal deltas are as sparse as the positions'.
+        let normal_deltas: Vec<Vec3> = target_normals
+            .iter()
+            .zip(&base_normals)
+            .map(|(t, b)| {
+                let d = *t - *b;
+                if d.length() < NORMAL_STILL { Vec3::ZERO } else { d }
+            })
+            .collect();
         let position = bin.sparse_vec3(&deltas);
         let normal = bin.sparse_vec3(&normal_deltas);
         out.push(json!({ "POSITION": position, "NORMAL": normal }));
@@ -692,7 +708,10 @@ impl Bin {
             picked.extend_from_slice(element);
         }
         let (index_bytes, index_type): (Vec<u8>, u32) = if count <= usize::from(u16::MAX) + 1 {
-            (indices.iter().flat_map(|&i| (i as u16).to_le_bytes()).collect(), UNSIGNED_SHORT)
+            (
+                indices.iter().flat_map(|&i| (i as u16).to_le_bytes()).collect(),
+                UNSIGNED_SHORT,
+            )
         } else {
             (indices.iter().flat_map(|&i| i.to_le_bytes()).collect(), UNSIGNED_INT)
         };

@@ -7,6 +7,8 @@ pub mod gltf;
 mod obj;
 pub mod playback;
 
-pub use self::gltf::{ExtraMesh, GltfExportError, GltfScene, MorphTarget, WeightsAnimation, save_glb, save_gltf, write_glb};
+pub use self::gltf::{
+    ExtraMesh, GltfExportError, GltfScene, MorphTarget, WeightsAnimation, save_glb, save_gltf, write_glb,
+};
 pub use bake::{BakedTarget, TargetDrive, bake_pose_count, bake_targets, target_weights};
 pub use obj::{save_obj, write_obj};

@@ -42,7 +42,11 @@ pub fn key_frames(times_s: &[f32], meshes: &[MeshFrames], tolerance_cm: f32) -> 
     let bridged = |a: usize, b: usize| -> bool {
         let span = times_s[b] - times_s[a];
         (a + 1..b).all(|i| {
-            let s = if span > 0.0 { (times_s[i] - times_s[a]) / span } else { 0.0 };
+            let s = if span > 0.0 {
+                (times_s[i] - times_s[a]) / span
+            } else {
+                0.0
+            };
             meshes.iter().all(|m| {
                 let (pa, pb, pi) = (&m.frames[a], &m.frames[b], &m.frames[i]);
                 pa.iter()
@@ -66,7 +70,8 @@ pub fn key_frames(times_s: &[f32], meshes: &[MeshFrames], tolerance_cm: f32) -> 
 }
 
 /// The targets and weights of `mesh` at `keys`: a target for each key whose frame differs from
-/// rest by more than `still_cm` somewhere, named `frame_NNNN` after the frame.
+/// rest by more than `still_cm` somewhere, named `frame_NNNN` after the frame, with the vertices
+/// that stay within `still_cm` of rest put at rest.
 pub fn mesh_playback(mesh: &MeshFrames, keys: &[usize], still_cm: f32) -> MeshPlayback {
     let mut targets = Vec::new();
     let mut own: Vec<Option<usize>> = Vec::with_capacity(keys.len());
@@ -75,9 +80,16 @@ pub fn mesh_playback(mesh: &MeshFrames, keys: &[usize], still_cm: f32) -> MeshPl
         let moved = frame.iter().zip(mesh.rest).any(|(p, r)| p.distance(*r) > still_cm);
         if moved {
             own.push(Some(targets.len()));
+            // Vertices within `still_cm` of rest are written at rest, so the target's deltas
+            // are sparse: only what really moves is stored.
+            let positions = frame
+                .iter()
+                .zip(mesh.rest)
+                .map(|(&p, &r)| if p.distance(r) > still_cm { p } else { r })
+                .collect();
             targets.push(MorphTarget {
                 name: format!("frame_{k:04}"),
-                positions: frame.clone(),
+                positions,
             });
         } else {
             own.push(None);
@@ -105,9 +117,7 @@ mod tests {
         let rest = vec![Vec3::ZERO; 2];
         let times: Vec<f32> = (0..9).map(|i| i as f32 / 8.0).collect();
         // Up linearly until frame 4, then held.
-        let frames: Vec<Vec<Vec3>> = (0..9)
-            .map(|i| vec![Vec3::Y * (i.min(4) as f32), Vec3::ZERO])
-            .collect();
+        let frames: Vec<Vec<Vec3>> = (0..9).map(|i| vec![Vec3::Y * (i.min(4) as f32), Vec3::ZERO]).collect();
         let mesh = MeshFrames {
             rest: &rest,
             frames: &frames,

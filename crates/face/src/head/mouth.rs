@@ -90,9 +90,16 @@ impl MouthInterior {
         );
         let cavity_upper = merge(&[dome, curtain]);
         let cavity_lower = ellipsoid_band(centre, radii * 0.95, rings, -1.0, 0.45, open_z);
-        let teeth_upper = teeth(&arch, arch_front, arch_half, (s.y - 0.3, s.y + 0.75), 10, true);
+        let teeth_upper = teeth(&arch, arch_front, arch_half, (s.y - 0.55, s.y + 0.6), 10, true);
         // The lower arch behind the upper one (the overbite), so the two rows never cross.
-        let teeth_lower = teeth(&arch, arch_front - 0.6, 0.9 * arch_half, (s.y - 1.0, s.y - 0.15), 10, false);
+        let teeth_lower = teeth(
+            &arch,
+            arch_front - 0.6,
+            0.9 * arch_half,
+            (s.y - 1.0, s.y - 0.15),
+            10,
+            false,
+        );
         let tongue = ellipsoid(
             Vec3::new(0.0, s.y - 0.85, arch_front - 3.3),
             Vec3::new(0.78 * w, 0.55, 2.05),
@@ -165,7 +172,8 @@ fn ellipsoid_band(centre: Vec3, radii: Vec3, rings: usize, lo: f32, hi: f32, ope
         .iter()
         .copied()
         .filter(|t| {
-            let c = (full.positions[t[0] as usize] + full.positions[t[1] as usize] + full.positions[t[2] as usize]) / 3.0;
+            let c =
+                (full.positions[t[0] as usize] + full.positions[t[1] as usize] + full.positions[t[2] as usize]) / 3.0;
             t.iter().all(|&i| keep(full.positions[i as usize])) && c.z < open_z
         })
         .collect();
@@ -285,7 +293,11 @@ mod tests {
         for p in &m.parts {
             p.mesh.validate().unwrap();
             assert_eq!(p.colors.len(), p.mesh.vertex_count(), "{}", p.name);
-            assert!(p.mesh.positions.iter().all(|q| q.z < frame.stomion.z), "{} in front of the lips", p.name);
+            assert!(
+                p.mesh.positions.iter().all(|q| q.z < frame.stomion.z),
+                "{} in front of the lips",
+                p.name
+            );
         }
         let tongue = &m.parts[4].mesh;
         assert!(tongue.signed_volume() > 0.0, "tongue winds outward");

@@ -18,9 +18,9 @@ use gltf::json::validation::Checked;
 use serde_json::Value;
 
 use crate::error::{ImportError, Place, clip};
-use crate::import::{ImportedHead, ImportedPart};
 use crate::import::landmarks_json::landmarks_from_value;
 use crate::import::limits;
+use crate::import::{ImportedHead, ImportedPart};
 use crate::mesh::{Mesh, compute_normals};
 
 /// Centimetres per metre: glTF's unit to this crate's.
@@ -204,17 +204,8 @@ impl RawMesh {
             }
         }
         let uvs = (self.all_uvs && self.uvs.iter().all(|uv| uv.is_finite())).then_some(self.uvs);
-        let colors = (self.all_colors
-            && self
-                .colors
-                .iter()
-                .all(|c| c.iter().all(|v| v.is_finite())))
-        .then(|| {
-            self.colors
-                .into_iter()
-                .map(|c| c.map(|v| v.clamp(0.0, 1.0)))
-                .collect()
-        });
+        let colors = (self.all_colors && self.colors.iter().all(|c| c.iter().all(|v| v.is_finite())))
+            .then(|| self.colors.into_iter().map(|c| c.map(|v| v.clamp(0.0, 1.0))).collect());
         let mesh = Mesh {
             positions,
             normals,
