@@ -252,8 +252,11 @@ fn without_a_mode_the_gltf_is_the_exact_playback() {
     );
 }
 
+/// A mesh node posed at one time: its name, positions (cm) and triangles.
+type Posed = (String, Vec<Vec3>, Vec<[u32; 3]>);
+
 /// The first mesh a ray from `origin` along `dir` meets: (node name, distance).
-fn first_hit(meshes: &[(String, Vec<Vec3>, Vec<[u32; 3]>)], origin: Vec3, dir: Vec3) -> Option<(String, f32)> {
+fn first_hit(meshes: &[Posed], origin: Vec3, dir: Vec3) -> Option<(String, f32)> {
     let mut best: Option<(String, f32)> = None;
     for (name, p, tris) in meshes {
         for t in tris {
@@ -325,7 +328,7 @@ fn an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it() {
     for part in ["cavity_upper", "cavity_lower", "teeth_upper", "teeth_lower", "tongue"] {
         assert!(names.contains(&part), "no {part} in {names:?}");
     }
-    let meshes: Vec<(String, Vec<Vec3>, Vec<[u32; 3]>)> = triangles
+    let meshes: Vec<Posed> = triangles
         .iter()
         .map(|(n, t)| (n.clone(), g.positions_at(n, last), t.clone()))
         .collect();
@@ -376,7 +379,7 @@ fn an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it() {
     let lm = |i: usize| skin[head.landmarks.0[i] as usize];
     let (x0, x1, y0, y1) = (lm(2).x + 0.8, lm(14).x - 0.8, lm(8).y + 0.6, lm(27).y);
     let mut poked = Vec::new();
-    let at_rest: Vec<(String, Vec<Vec3>, Vec<[u32; 3]>)> = triangles
+    let at_rest: Vec<Posed> = triangles
         .iter()
         .map(|(n, t)| (n.clone(), g.positions_at(n, 0.0), t.clone()))
         .collect();

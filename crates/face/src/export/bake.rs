@@ -101,6 +101,9 @@ fn key(i: &AuIntensities) -> String {
     parts.join("+")
 }
 
+/// A solved pose: the skin's positions and where it puts the rigid parts.
+type SolvedPose = (Vec<Vec3>, PartPose);
+
 /// Bakes every target from `neutral` (a relaxed face, left as it is): the distinct poses are
 /// solved in parallel on clones. `on_done` is called after each solve (for a progress bar).
 /// The kinematic ARKit shapes follow the solved ones (see the module docs).
@@ -126,7 +129,7 @@ pub fn bake_targets(
         poses.entry(key(i)).or_insert_with(|| i.clone());
     }
     let poses: Vec<(String, AuIntensities)> = poses.into_iter().collect();
-    let solved: Vec<Result<(String, (Vec<Vec3>, PartPose)), RigError>> = poses
+    let solved: Vec<Result<(String, SolvedPose), RigError>> = poses
         .par_iter()
         .map(|(k, i)| {
             let mut face = neutral.clone();
@@ -189,12 +192,7 @@ pub const CHEEK_PUFF_CM: f32 = 0.6;
 /// (`jawForward`, `jawLeft`, `jawRight`: the jaw-carried parts slide, and the skin follows by
 /// how much it followed the jaw's turn in the solved AU 27 pose), `cheekPuff` (the cheeks
 /// bulge along their normals) and `tongueOut` (the tongue slides out).
-fn kinematic_targets(
-    neutral: &Face,
-    base: &[Vec3],
-    rest: PartPose,
-    jaw_open: Option<&(Vec<Vec3>, PartPose)>,
-) -> Vec<BakedTarget> {
+fn kinematic_targets(neutral: &Face, base: &[Vec3], rest: PartPose, jaw_open: Option<&SolvedPose>) -> Vec<BakedTarget> {
     let mut out = Vec::new();
     let mut push = |b: Blendshape, positions: Vec<Vec3>, parts: PartPose| {
         out.push(BakedTarget {
