@@ -549,3 +549,39 @@ fn the_authoring_glb_has_per_au_targets_and_all_52_arkit_names_each_moving_somet
     assert!(on("head", "AU12_L") && on("head", "AU12_R") && on("teeth_lower", "AU27"));
     validate_clean(&[dir.join("arkit.glb")]);
 }
+
+#[test]
+fn an_exported_head_imports_back_with_its_colours_and_parts() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = scratch("reimport");
+    let args = ["--frames", "2", "--size", "32x32", "--aus", "12E", "-q"];
+    let first = ["--resolution", "2000", "--out", "a", "--gltf", "first.glb"];
+    let out = animate(&dir, &[&args[..], &first[..]].concat());
+    assert!(out.status.success(), "{}", text(&out));
+    // The exported head as the input: the skin is the landmarked mesh, the rest are parts.
+    let second = ["--face", "first.glb", "--out", "b", "--gltf", "second.glb"];
+    let out = animate(&dir, &[&args[..], &second[..]].concat());
+    assert!(out.status.success(), "{}", text(&out));
+    let (a, b) = (Gltf::open(&dir.join("first.glb")), Gltf::open(&dir.join("second.glb")));
+    let colours = |g: &Gltf, node: &str| -> (usize, Vec<[f32; 3]>) {
+        let prim = g.node(node).mesh().unwrap().primitives().next().unwrap();
+        let r = prim.reader(|buf| Some(&g.buffers[buf.index()]));
+        (
+            r.read_positions().unwrap().count(),
+            r.read_colors(0).unwrap().into_rgb_f32().collect(),
+        )
+    };
+    for node in ["head", "eye_right", "eye_left", "teeth_upper", "teeth_lower", "tongue"] {
+        let (n_a, c_a) = colours(&a, node);
+        let (n_b, c_b) = colours(&b, node);
+        assert_eq!(n_a, n_b, "{node}: vertex count");
+        assert_eq!(c_a, c_b, "{node}: colours survive the round trip");
+    }
+    // The parts are at rest in the second file where the first put them at rest.
+    let rest = |g: &Gltf| g.positions_at("teeth_lower", 0.0);
+    for (p, q) in rest(&a).iter().zip(rest(&b)) {
+        assert!(p.distance(q) < 1e-4, "teeth moved in the round trip: {p} vs {q}");
+    }
+}

@@ -1,6 +1,7 @@
 //! Writes the generated head (a preset, at a resolution) as OBJ files plus its landmarks:
 //! `cargo run -p face --example export_head -- OUT_DIR [PRESET] [RESOLUTION]`.
-//! `head.obj` has per-vertex colours after each `v` (a common OBJ extension). A fourth argument
+//! `head.obj` has per-vertex colours (sRGB) after each `v` (a common OBJ extension); the eyeballs
+//! and the mouth interior get one OBJ each. A fourth argument
 //! `jaw`, `tissue` or `regions` colours the skin by jaw weight, soft-tissue depth or region.
 
 use std::io::Write;
@@ -31,7 +32,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 [(k * 0.37).fract(), (k * 0.61 + 0.3).fract(), (k * 0.83 + 0.6).fract()]
             })
             .collect(),
-        _ => head.colors.clone(),
+        // OBJ viewers show vertex colours as they are: display (sRGB) values.
+        _ => head.colors.iter().map(|&c| face::color::linear_to_srgb(c)).collect(),
     };
     std::fs::create_dir_all(&out)?;
 
@@ -42,12 +44,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for t in &head.mesh.triangles {
         writeln!(obj, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1)?;
     }
-    for (k, eye) in head.eyes.iter().enumerate() {
-        let mut file = std::io::BufWriter::new(std::fs::File::create(out.join(format!("eye{k}.obj")))?);
-        for (p, c) in eye.mesh.positions.iter().zip(&eye.colors) {
+    // The eyeballs (eye0, eye1) and the mouth interior (cavity_upper.obj, teeth_upper.obj, ...),
+    // at rest, each in its own file.
+    let mut parts: Vec<(String, &face::Mesh, &[[f32; 3]])> = head
+        .eyes
+        .iter()
+        .enumerate()
+        .map(|(k, e)| (format!("eye{k}"), &e.mesh, &e.colors[..]))
+        .collect();
+    parts.extend(
+        head.mouth
+            .parts
+            .iter()
+            .map(|p| (p.name.to_string(), &p.mesh, &p.colors[..])),
+    );
+    for (name, mesh, colors) in parts {
+        let mut file = std::io::BufWriter::new(std::fs::File::create(out.join(format!("{name}.obj")))?);
+        for (p, c) in mesh.positions.iter().zip(colors) {
+            let c = face::color::linear_to_srgb(*c);
             writeln!(file, "v {} {} {} {} {} {}", p.x, p.y, p.z, c[0], c[1], c[2])?;
         }
-        for t in &eye.mesh.triangles {
+        for t in &mesh.triangles {
             writeln!(file, "f {} {} {}", t[0] + 1, t[1] + 1, t[2] + 1)?;
         }
     }

@@ -299,7 +299,7 @@ struct Head {
 /// The head and layout as read and checked, before anything is rigged (or a GPU probed).
 enum Loaded {
     Generated(Box<face::GeneratedHead>, MuscleLayout),
-    Imported(Box<(face::Mesh, face::Landmarks68)>, MuscleLayout),
+    Imported(Box<(face::ImportedHead, face::Landmarks68)>, MuscleLayout),
 }
 
 fn load_inputs(args: &Args) -> Result<Loaded> {
@@ -344,7 +344,7 @@ fn load_inputs(args: &Args) -> Result<Loaded> {
             t.elapsed().as_secs_f64()
         ),
     );
-    Ok(Loaded::Imported(Box::new((imported.mesh, landmarks)), layout))
+    Ok(Loaded::Imported(Box::new((imported, landmarks)), layout))
 }
 
 /// Where the landmarks came from, for messages.
@@ -374,17 +374,35 @@ fn rig(args: &Args, loaded: Loaded, backend: tension_core::Backend) -> Result<He
             }
         }
         Loaded::Imported(imported, layout) => {
-            let (mesh, landmarks) = *imported;
+            let (imported, landmarks) = *imported;
+            let mesh = imported.mesh;
             say(args, format!("rigging {} vertices", mesh.vertex_count()));
             let mut face = Face::new(RigInput::new(&mesh, &landmarks), &layout, &RigConfig::default(), solver)
                 .with_context(|| format!("rigging {}", args.face))?;
             face.set_increments(args.increments.unwrap_or(4));
             say(args, format!("rigged in {:.1} s", t.elapsed().as_secs_f64()));
+            // What a glTF brings beside the skin is drawn and exported as it is: its colours
+            // (when one per vertex) and its other meshes, held still (a file says nothing of
+            // what carries them).
+            let colors = imported.colors.filter(|c| c.len() == mesh.vertex_count());
+            let parts: Vec<HeadPart> = imported
+                .parts
+                .into_iter()
+                .map(|p| HeadPart {
+                    name: p.name,
+                    mesh: p.mesh,
+                    colors: p.colors,
+                    motion: face::parts::PartMotion::Skull,
+                })
+                .collect();
             Head {
                 face,
-                assets: FaceAssets::default(),
+                assets: FaceAssets {
+                    colors,
+                    parts: parts.clone(),
+                },
                 mesh,
-                parts: Vec::new(),
+                parts,
             }
         }
     };

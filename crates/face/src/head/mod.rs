@@ -24,6 +24,9 @@
 //!    midline vertices (nose, lips), vertices nearest parametric targets (brows, vermilion
 //!    border, alae) and the outermost forward-facing vertices round the face (jaw line).
 //!    Regions, colours, jaw weights, the jaw hinge and tissue depths follow from the same fields.
+//! 6. **Mouth interior.** Separate meshes behind the lips, placed from the mouth's landmarks: a
+//!    cavity (dome and back wall on the skull, bowl on the jaw), two rows of teeth and a tongue
+//!    (see [`MouthInterior`]); the skin's topology does not change.
 //!
 //! Every identity (preset) uses the average head's step counts, so heads of one resolution
 //! share one topology: only positions differ.
