@@ -675,15 +675,17 @@ impl Bin {
     /// half; returns its index.
     fn sparse_vec3(&mut self, values: &[Vec3]) -> usize {
         let flat: Vec<f32> = values.iter().flat_map(|v| v.to_array()).collect();
-        self.sparse_floats(&flat, "VEC3", 3)
+        self.sparse_floats(&flat, "VEC3", 3, Some(ARRAY_BUFFER))
     }
 
     /// A `SCALAR` float accessor stored sparse where most values are zero; returns its index.
     fn sparse_scalars(&mut self, values: &[f32]) -> usize {
-        self.sparse_floats(values, "SCALAR", 1)
+        self.sparse_floats(values, "SCALAR", 1, None)
     }
 
-    fn sparse_floats(&mut self, values: &[f32], kind: &str, components: usize) -> usize {
+    /// `values` as a sparse accessor where fewer than half its elements are non-zero, else a
+    /// dense one whose view has `target` (a sparse accessor's views have none, as glTF requires).
+    fn sparse_floats(&mut self, values: &[f32], kind: &str, components: usize, target: Option<u32>) -> usize {
         let count = values.len() / components;
         let nonzero: Vec<u32> = values
             .chunks_exact(components)
@@ -692,7 +694,7 @@ impl Bin {
             .map(|(i, _)| i as u32)
             .collect();
         if count == 0 || 2 * nonzero.len() >= count {
-            return self.floats(values, kind, components, None);
+            return self.floats(values, kind, components, target);
         }
         // A sparse accessor needs at least one entry: an all-zero one stores element 0.
         let indices = if nonzero.is_empty() { vec![0] } else { nonzero };
