@@ -301,7 +301,17 @@ fn an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it() {
     if !gpu_available() {
         return;
     }
-    let dir = scratch("mouth");
+    // The coarsest head and the default one.
+    for resolution in [1000, 7000] {
+        open_jaw_at(resolution);
+    }
+}
+
+/// The checks of [`an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it`] on
+/// the default head at `resolution` vertices.
+fn open_jaw_at(resolution: usize) {
+    let res = resolution.to_string();
+    let dir = scratch(&format!("mouth-{resolution}"));
     let out = animate(
         &dir,
         &[
@@ -312,7 +322,7 @@ fn an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it() {
             "--size",
             "48x48",
             "--resolution",
-            "2500",
+            &res,
             "--out",
             "f",
             "--gltf",
@@ -334,7 +344,7 @@ fn an_open_jaw_shows_the_mouth_interior_and_the_lower_teeth_move_with_it() {
         .collect();
 
     // The mouth opening in the front view: the inner lip line of the same head (same topology).
-    let head = face::generate_head(&face::HeadParams::default(), 2500).unwrap();
+    let head = face::generate_head(&face::HeadParams::default(), resolution).unwrap();
     let skin = &meshes.iter().find(|m| m.0 == "head").unwrap().1;
     let lip: Vec<glam::Vec2> = head.lips.inner.iter().map(|&v| skin[v as usize].truncate()).collect();
     let centre = lip.iter().copied().sum::<glam::Vec2>() / lip.len() as f32;
