@@ -14,7 +14,7 @@ use std::path::Path;
 
 use face::export::bake::{BakedTarget, target_weights};
 use face::export::gltf::{ExtraMesh, GltfExportError, GltfScene, MorphTarget, WeightsAnimation, save};
-use face::export::playback::{MeshFrames, key_frames, mesh_playback};
+use face::export::playback::{KeyRecorder, MeshFrames, mesh_playback};
 use face::parts::{HeadPart, PartPose};
 use face::{Landmarks68, Mesh};
 use face_render::FacePose;
@@ -113,72 +113,89 @@ fn still(part: &HeadPart) -> PartContent {
     }
 }
 
-/// The exact playback of `poses` (one per frame, at `times_s`) over `base` (the skin at rest).
-pub fn exact(
-    base: Mesh,
-    colors: Option<Vec<[f32; 3]>>,
-    parts: &[HeadPart],
-    landmarks: Landmarks68,
-    name: &str,
-    times_s: &[f32],
-    poses: &[FacePose],
-) -> GltfContent {
-    let skin_frames: Vec<Vec<glam::Vec3>> = poses.iter().map(|p| p.skin.clone()).collect();
-    let part_frames: Vec<Vec<Vec<glam::Vec3>>> = parts
-        .iter()
-        .map(|part| {
-            if part.moves() {
-                poses.iter().map(|p| part.placed(&p.parts)).collect()
-            } else {
-                Vec::new()
-            }
-        })
-        .collect();
-    let mut meshes = vec![MeshFrames {
-        rest: &base.positions,
-        frames: &skin_frames,
-    }];
-    for (part, frames) in parts.iter().zip(&part_frames) {
-        if !frames.is_empty() {
-            meshes.push(MeshFrames {
-                rest: &part.mesh.positions,
-                frames,
-            });
+/// Records the solved frames of an animation for [`GltfMode::Exact`] as they come (in order):
+/// only the frames since the last key and the key frames are kept, so a long timeline costs
+/// memory for its keys, not for every frame.
+#[derive(Debug)]
+pub struct ExactRecorder {
+    times_s: Vec<f32>,
+    parts: Vec<HeadPart>,
+    keys: KeyRecorder,
+}
+
+impl ExactRecorder {
+    /// A recorder for frames at `times_s` (one per frame) of a head with `parts`.
+    pub fn new(times_s: Vec<f32>, parts: Vec<HeadPart>) -> Self {
+        ExactRecorder {
+            times_s,
+            parts,
+            keys: KeyRecorder::new(PLAYBACK_TOLERANCE_CM),
         }
     }
-    let keys = key_frames(times_s, &meshes, PLAYBACK_TOLERANCE_CM);
-    let skin = mesh_playback(&meshes[0], &keys, STILL_CM);
-    let mut out_parts = Vec::with_capacity(parts.len());
-    for (part, frames) in parts.iter().zip(&part_frames) {
-        let mut content = still(part);
-        if !frames.is_empty() {
-            let play = mesh_playback(
-                &MeshFrames {
-                    rest: &part.mesh.positions,
-                    frames,
-                },
-                &keys,
-                STILL_CM,
-            );
-            if !play.targets.is_empty() {
-                content.targets = play.targets;
-                content.weights = Some(play.weights);
+
+    /// Adds frame `index` (frames come in order), posed as `pose`.
+    pub fn push(&mut self, index: usize, pose: &FacePose) {
+        let time = self.times_s.get(index).copied().unwrap_or(0.0);
+        let mut meshes = Vec::with_capacity(1 + self.parts.len());
+        meshes.push(pose.skin.clone());
+        meshes.extend(self.parts.iter().filter(|p| p.moves()).map(|p| p.placed(&pose.parts)));
+        self.keys.push(time, meshes);
+    }
+
+    /// The exact playback over `base` (the skin at rest), named `name`.
+    pub fn finish(self, base: Mesh, colors: Option<Vec<[f32; 3]>>, landmarks: Landmarks68, name: &str) -> GltfContent {
+        let keys = self.keys.finish();
+        let indices: Vec<usize> = (0..keys.len()).collect();
+        let times: Vec<f32> = keys.iter().map(|k| k.1).collect();
+        // Per mesh (skin, then each moving part), its positions at each key.
+        let mesh_count = keys.first().map_or(0, |k| k.2.len());
+        let mut per_mesh: Vec<Vec<Vec<glam::Vec3>>> = vec![Vec::with_capacity(keys.len()); mesh_count];
+        let mut frame_of = Vec::with_capacity(keys.len());
+        for (frame, _, meshes) in keys {
+            frame_of.push(frame);
+            for (m, positions) in meshes.into_iter().enumerate() {
+                per_mesh[m].push(positions);
             }
         }
-        out_parts.push(content);
-    }
-    let animation = WeightsAnimation {
-        name: name.to_string(),
-        times_s: keys.iter().map(|&k| times_s[k]).collect(),
-        weights: skin.weights,
-    };
-    GltfContent {
-        base,
-        colors,
-        animation: (!skin.targets.is_empty()).then_some(animation),
-        targets: skin.targets,
-        parts: out_parts,
-        landmarks,
+        let play = |rest: &[glam::Vec3], frames: &[Vec<glam::Vec3>]| {
+            let mut p = mesh_playback(&MeshFrames { rest, frames }, &indices, STILL_CM);
+            // Targets are named after the animation's frame, not the key.
+            for t in &mut p.targets {
+                if let Some(k) = t.name.strip_prefix("frame_").and_then(|k| k.parse::<usize>().ok()) {
+                    t.name = format!("frame_{:04}", frame_of[k]);
+                }
+            }
+            p
+        };
+        let mut meshes = per_mesh.into_iter();
+        let skin = meshes.next().map(|f| play(&base.positions, &f)).unwrap_or_default();
+        let mut out_parts = Vec::with_capacity(self.parts.len());
+        for part in &self.parts {
+            let mut content = still(part);
+            if part.moves()
+                && let Some(frames) = meshes.next()
+            {
+                let p = play(&part.mesh.positions, &frames);
+                if !p.targets.is_empty() {
+                    content.targets = p.targets;
+                    content.weights = Some(p.weights);
+                }
+            }
+            out_parts.push(content);
+        }
+        let animation = WeightsAnimation {
+            name: name.to_string(),
+            times_s: times,
+            weights: skin.weights,
+        };
+        GltfContent {
+            base,
+            colors,
+            animation: (!skin.targets.is_empty()).then_some(animation),
+            targets: skin.targets,
+            parts: out_parts,
+            landmarks,
+        }
     }
 }
 

@@ -47,8 +47,8 @@ pub struct FrameOutputs {
     pub thumbnail_width: Option<u32>,
     /// Keep every full image (for callers that compose them, e.g. Fig. 4's sheet).
     pub keep_images: bool,
-    /// Keep every frame's pose (for an exact glTF playback of the solved frames).
-    pub keep_poses: bool,
+    /// Hand every frame's pose, in order, to this recorder of an exact glTF playback.
+    pub record: Option<std::sync::Arc<std::sync::Mutex<crate::gltf_out::ExactRecorder>>>,
 }
 
 /// Busy time of each stage over a whole export.
@@ -79,8 +79,6 @@ pub struct ExportReport {
     pub thumbnails: Vec<RgbaImage>,
     /// Full images when asked for.
     pub images: Vec<RgbaImage>,
-    /// Every frame's pose when asked for.
-    pub poses: Vec<FacePose>,
     /// Stage timings.
     pub times: StageTimes,
 }
@@ -252,8 +250,11 @@ fn encode_stage(
         if outputs.keep_images {
             report.images.push(r.image);
         }
-        if outputs.keep_poses {
-            report.poses.push(r.job.pose.clone());
+        if let Some(record) = &outputs.record {
+            // A recorder poisoned by a panic elsewhere has nothing more to keep.
+            if let Ok(mut record) = record.lock() {
+                record.push(r.job.index, &r.job.pose);
+            }
         }
         report.landmarks_px.push(r.landmarks);
         report.status.push((r.job.muscles, r.job.rigid));

@@ -519,7 +519,15 @@ fn run(args: &Args) -> Result<()> {
 
     outputs.create()?;
     let mut wrote: Vec<String> = Vec::new();
-    let mut poses: Vec<face_render::FacePose> = Vec::new();
+    let recorder = match (&plan, &gltf_out) {
+        (Some(plan), Some(_)) if args.gltf_mode == GltfModeArg::Exact => {
+            let times = plan.times.iter().map(|&t| t as f32).collect();
+            Some(std::sync::Arc::new(std::sync::Mutex::new(
+                gltf_out::ExactRecorder::new(times, head.parts.clone()),
+            )))
+        }
+        _ => None,
+    };
     match &plan {
         None => {
             let sheet = sheet.clone().unwrap_or_else(|| out_dir.join("fig4.png"));
@@ -542,7 +550,7 @@ fn run(args: &Args) -> Result<()> {
                 obj_mesh: obj_dir.as_ref().map(|_| head.mesh.clone()),
                 thumbnail_width: sheet.as_ref().map(|_| (args.size.width / 2).clamp(64, 256)),
                 keep_images: false,
-                keep_poses: gltf_out.is_some() && args.gltf_mode == GltfModeArg::Exact,
+                record: recorder.clone(),
             };
             let pb = bar(plan.len(), "frames", args.quiet);
             let (view, style) = (args.view.0, args.style.0);
@@ -551,8 +559,6 @@ fn run(args: &Args) -> Result<()> {
                 solve_plan(face, plan, &table, view, style, sink)
             })?;
             pb.finish_and_clear();
-            let mut report = report;
-            poses = std::mem::take(&mut report.poses);
             write_atomic(
                 &out_dir.join("landmarks2d.json"),
                 landmarks_json(args.size.width, args.size.height, view, &report.landmarks_px).as_bytes(),
@@ -615,11 +621,19 @@ fn run(args: &Args) -> Result<()> {
         let colors = head.assets.colors.clone();
         let landmarks = *neutral.landmarks();
         let name = args.aus.clone().unwrap_or_else(|| "timeline".to_string());
-        let exact = plan.as_ref().filter(|_| args.gltf_mode == GltfModeArg::Exact);
+        let exact = match recorder {
+            Some(r) => Some(
+                std::sync::Arc::try_unwrap(r)
+                    .map_err(|_| anyhow::anyhow!("the frame recorder is still shared after the frames were written"))?
+                    .into_inner()
+                    .map_err(|_| anyhow::anyhow!("a frame thread failed while recording the glTF's frames"))?,
+            ),
+            None => None,
+        }
+        .zip(plan.as_ref());
         let (content, what) = match exact {
-            Some(plan) => {
-                let times: Vec<f32> = plan.times.iter().map(|&t| t as f32).collect();
-                let content = gltf_out::exact(base, colors, &head.parts, landmarks, &name, &times, &poses);
+            Some((recorder, plan)) => {
+                let content = recorder.finish(base, colors, landmarks, &name);
                 let keys = content.animation.as_ref().map_or(0, |a| a.times_s.len());
                 (content, format!("exact playback: {keys} key frames of {}", plan.len()))
             }

@@ -69,6 +69,79 @@ pub fn key_frames(times_s: &[f32], meshes: &[MeshFrames], tolerance_cm: f32) -> 
     keys
 }
 
+/// [`key_frames`] one frame at a time, for animations too long to hold: it keeps the frames
+/// since the last key (at most [`MAX_RUN`] + 1) and every key frame, and picks the same keys.
+#[derive(Debug, Clone)]
+pub struct KeyRecorder {
+    tolerance_cm: f32,
+    /// Every key so far: (frame index, time, per-mesh positions).
+    keys: Vec<(usize, f32, Vec<Vec<Vec3>>)>,
+    /// The frames after the last key, in order: (frame index, time, per-mesh positions).
+    window: Vec<(usize, f32, Vec<Vec<Vec3>>)>,
+    next: usize,
+}
+
+impl KeyRecorder {
+    /// A recorder that leaves out frames the blend of their neighbouring keys reproduces within
+    /// `tolerance_cm`.
+    pub fn new(tolerance_cm: f32) -> Self {
+        KeyRecorder {
+            tolerance_cm,
+            keys: Vec::new(),
+            window: Vec::new(),
+            next: 0,
+        }
+    }
+
+    /// Whether the straight blend from the last key to `end` reproduces every frame between.
+    fn bridged(&self, end: &(usize, f32, Vec<Vec<Vec3>>)) -> bool {
+        let Some((_, ta, a)) = self.keys.last() else {
+            return true;
+        };
+        let span = end.1 - ta;
+        let inner = &self.window[..self.window.len().saturating_sub(1)];
+        inner.iter().all(|(_, t, frame)| {
+            let s = if span > 0.0 { (t - ta) / span } else { 0.0 };
+            a.iter().zip(&end.2).zip(frame).all(|((pa, pb), pi)| {
+                pa.iter()
+                    .zip(pb)
+                    .zip(pi)
+                    .all(|((&x, &y), &p)| (x + (y - x) * s).distance(p) <= self.tolerance_cm)
+            })
+        })
+    }
+
+    /// Adds the next frame: its time (after the previous frame's) and each mesh's positions.
+    pub fn push(&mut self, time_s: f32, meshes: Vec<Vec<Vec3>>) {
+        let frame = (self.next, time_s, meshes);
+        self.next += 1;
+        if self.keys.is_empty() {
+            self.keys.push(frame);
+            return;
+        }
+        self.window.push(frame);
+        let end = self.window.last().cloned();
+        let ok = self.window.len() <= MAX_RUN && end.as_ref().is_some_and(|e| self.bridged(e));
+        if !ok && self.window.len() >= 2 {
+            // The frame before this one becomes a key; the run starts again from it.
+            let last = self.window.pop();
+            if let Some(key) = self.window.pop() {
+                self.keys.push(key);
+            }
+            self.window.clear();
+            self.window.extend(last);
+        }
+    }
+
+    /// The keys: frame indices, times and per-mesh positions (the last frame is always a key).
+    pub fn finish(mut self) -> Vec<(usize, f32, Vec<Vec<Vec3>>)> {
+        if let Some(last) = self.window.pop() {
+            self.keys.push(last);
+        }
+        self.keys
+    }
+}
+
 /// The targets and weights of `mesh` at `keys`: a target for each key whose frame differs from
 /// rest by more than `still_cm` somewhere, named `frame_NNNN` after the frame, with the vertices
 /// that stay within `still_cm` of rest put at rest.
@@ -111,6 +184,32 @@ pub fn mesh_playback(mesh: &MeshFrames, keys: &[usize], still_cm: f32) -> MeshPl
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_recorder_picks_the_keys_that_key_frames_picks() {
+        let rest = vec![Vec3::ZERO; 1];
+        let times: Vec<f32> = (0..120).map(|i| i as f32 / 24.0).collect();
+        // A ramp, a hold, a wobble, a long linear stretch (past the longest run).
+        let y = |i: usize| match i {
+            0..=9 => i as f32,
+            10..=29 => 9.0,
+            30..=49 => 9.0 + ((i as f32) * 0.7).sin(),
+            _ => 9.0 - 0.05 * (i - 50) as f32,
+        };
+        let frames: Vec<Vec<Vec3>> = (0..120).map(|i| vec![Vec3::Y * y(i)]).collect();
+        let mesh = MeshFrames {
+            rest: &rest,
+            frames: &frames,
+        };
+        let batch = key_frames(&times, &[mesh], 1e-3);
+        let mut rec = KeyRecorder::new(1e-3);
+        for (i, f) in frames.iter().enumerate() {
+            rec.push(times[i], vec![f.clone()]);
+        }
+        let online: Vec<usize> = rec.finish().iter().map(|k| k.0).collect();
+        assert_eq!(online, batch);
+        assert!(batch.len() < 60, "{batch:?}");
+    }
 
     #[test]
     fn a_linear_stretch_needs_only_its_ends_and_a_bend_keeps_its_corner() {
