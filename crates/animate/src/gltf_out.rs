@@ -89,7 +89,7 @@ impl GltfContent {
             mesh: &self.base,
             colors: self.colors.as_deref(),
             targets: &self.targets,
-            animation: self.animation.as_ref().filter(|_| !self.targets.is_empty()),
+            animation: self.animation.as_ref().filter(|_| self.target_count() > 0),
             extra_meshes: &extras,
             landmarks68: Some(self.landmarks),
         };
@@ -188,10 +188,11 @@ impl ExactRecorder {
             times_s: times,
             weights: skin.weights,
         };
+        let animated = !skin.targets.is_empty() || out_parts.iter().any(|p| !p.targets.is_empty());
         GltfContent {
             base,
             colors,
-            animation: (!skin.targets.is_empty()).then_some(animation),
+            animation: animated.then_some(animation),
             targets: skin.targets,
             parts: out_parts,
             landmarks,

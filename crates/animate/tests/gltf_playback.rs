@@ -250,6 +250,45 @@ fn without_a_mode_the_gltf_is_the_exact_playback() {
         !names.is_empty() && names.iter().all(|n| n.starts_with("frame_")),
         "{names:?}"
     );
+
+    // Gaze alone moves the eyeballs and not the skin: the file animates the eyeballs.
+    let out = animate(
+        &dir,
+        &[
+            "--aus",
+            "61E+63E",
+            "--frames",
+            "3",
+            "--size",
+            "32x32",
+            "--resolution",
+            "2000",
+            "--out",
+            "g",
+            "--gltf",
+            "g.glb",
+            "-q",
+        ],
+    );
+    assert!(out.status.success(), "{}", text(&out));
+    let g = Gltf::open(&dir.join("g.glb"));
+    let last = 2.0 / 24.0;
+    for eye in ["eye_left", "eye_right"] {
+        // Vertex 0 is the eyeball's front pole (the pupil), the last its back pole: the pupil
+        // turns to the subject's left (+x) and up, the back pole the other way (a turn about
+        // the centre), and the diameter between them stays.
+        let (rest, turned) = (g.positions_at(eye, 0.0), g.positions_at(eye, last));
+        let back = rest.len() - 1;
+        let (front, behind) = (turned[0] - rest[0], turned[back] - rest[back]);
+        assert!(front.x > 0.2 && front.y > 0.2, "{eye}: the pupil moved {front}");
+        assert!((front + behind).length() < 1e-3, "{eye}: front {front}, back {behind}");
+        let diameter = |p: &[Vec3]| p[0].distance(p[back]);
+        assert!(
+            (diameter(&turned) - diameter(&rest)).abs() < 1e-3,
+            "{eye} keeps its size"
+        );
+    }
+    validate_clean(&[dir.join("e.glb"), dir.join("g.glb")]);
 }
 
 /// A mesh node posed at one time: its name, positions (cm) and triangles.

@@ -20,7 +20,8 @@
 //!   [`crate::load_gltf`] reads them back);
 //! - indices are `u16` when every vertex id fits (below 65535, the primitive-restart value),
 //!   otherwise `u32`;
-//! - the animation has one `LINEAR` sampler per animated mesh, on its node's `weights`, all with
+//! - the animation has one `LINEAR` sampler per animated mesh (the skin's when it has targets),
+//!   on its node's `weights`, all with
 //!   one input (key times, s); each output is keys × targets weights, sparse where mostly zero;
 //! - every dense accessor has its own tightly packed buffer view (no `byteStride`), each
 //!   starting on a 4-byte boundary, all in one buffer: the GLB `BIN` chunk, or a base64 `data:`
@@ -103,7 +104,8 @@ pub struct GltfScene<'a> {
     pub colors: Option<&'a [[f32; 3]]>,
     /// Morph targets of the skin.
     pub targets: &'a [MorphTarget],
-    /// An animation of the targets' weights; needs at least one target.
+    /// An animation of the targets' weights (its keys' weights are the skin's; extra meshes
+    /// bring their own); needs at least one animated target, on the skin or an extra mesh.
     pub animation: Option<&'a WeightsAnimation>,
     /// Further meshes, each with its own node, e.g. the eyeballs.
     pub extra_meshes: &'a [ExtraMesh<'a>],
@@ -466,7 +468,8 @@ fn build(scene: &GltfScene) -> Result<(Value, Vec<u8>), GltfExportError> {
         let input = bin.floats(&animation.times_s, "SCALAR", 1, None);
         let mut samplers = Vec::new();
         let mut channels = Vec::new();
-        let tracks = std::iter::once((0usize, animation.weights.as_slice())).chain(
+        let skin_track = (!scene.targets.is_empty()).then_some((0usize, animation.weights.as_slice()));
+        let tracks = skin_track.into_iter().chain(
             scene
                 .extra_meshes
                 .iter()
@@ -817,7 +820,11 @@ fn validate(scene: &GltfScene) -> Result<(), GltfExportError> {
         });
     }
     if let Some(animation) = scene.animation {
-        validate_animation(animation, scene.targets.len())?;
+        let extra_targets = scene
+            .extra_meshes
+            .iter()
+            .any(|e| !e.targets.is_empty() && e.weights.is_some());
+        validate_animation(animation, scene.targets.len(), extra_targets)?;
     }
     Ok(())
 }
@@ -941,10 +948,15 @@ fn validate_mesh(name: &str, mesh: &Mesh, colors: Option<&[[f32; 3]]>) -> Result
     Ok(())
 }
 
-/// Checks an animation's keys against the number of morph targets.
-fn validate_animation(animation: &WeightsAnimation, target_count: usize) -> Result<(), GltfExportError> {
+/// Checks an animation's keys against the number of the skin's morph targets (which may be
+/// none where `extra_targets`: an extra mesh's targets are animated).
+fn validate_animation(
+    animation: &WeightsAnimation,
+    target_count: usize,
+    extra_targets: bool,
+) -> Result<(), GltfExportError> {
     let name = || animation.name.clone();
-    if target_count == 0 {
+    if target_count == 0 && !extra_targets {
         return Err(GltfExportError::AnimationWithoutTargets { animation: name() });
     }
     if animation.times_s.is_empty() {
