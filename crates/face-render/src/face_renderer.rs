@@ -178,7 +178,8 @@ pub struct FacePose {
     pub muscle_activation: Vec<f32>,
     /// The head AUs' rotation (51-58), applied about the head's pivot.
     pub head_rotation: Quat,
-    /// The eye AUs' rotation (61-66), applied to each eyeball about its centre.
+    /// The rig's gaze rotation for the eye AUs (61-66), as `Face::eye_rotation` gives it; the
+    /// eyeballs are drawn from [`FacePose::parts`].
     pub eye_rotation: Quat,
     /// Where the rigid status puts the parts (jaw, gaze, tongue).
     pub parts: PartPose,
