@@ -294,7 +294,8 @@ fn without_a_mode_the_gltf_is_the_exact_playback() {
 /// A mesh node posed at one time: its name, positions (cm) and triangles.
 type Posed = (String, Vec<Vec3>, Vec<[u32; 3]>);
 
-/// The first mesh a ray from `origin` along `dir` meets: (node name, distance).
+/// The first mesh a ray from `origin` along `dir` meets, as a player that culls back faces
+/// shows it (glTF materials are single-sided by default): (node name, distance).
 fn first_hit(meshes: &[Posed], origin: Vec3, dir: Vec3) -> Option<(String, f32)> {
     let mut best: Option<(String, f32)> = None;
     for (name, p, tris) in meshes {
@@ -304,7 +305,8 @@ fn first_hit(meshes: &[Posed], origin: Vec3, dir: Vec3) -> Option<(String, f32)>
             let (e1, e2) = (b - a, c - a);
             let h = dir.cross(e2);
             let det = e1.dot(h);
-            if det.abs() < 1e-9 {
+            // Counter-clockwise seen from the ray's origin (front-facing) only.
+            if det < 1e-9 {
                 continue;
             }
             let s = origin - a;

@@ -30,7 +30,8 @@ pub enum Carrier {
 pub struct MouthPart {
     /// Its name in exports (`teeth_upper`, `tongue`, ...).
     pub name: &'static str,
-    /// The mesh at rest (cm, head coordinates), outward winding.
+    /// The mesh at rest (cm, head coordinates); teeth and tongue wound outward, the cavity's
+    /// walls inward (they are seen from inside) and its back wall towards the lips.
     pub mesh: Mesh,
     /// Linear RGB per vertex.
     pub colors: Vec<[f32; 3]>,
@@ -82,14 +83,16 @@ impl MouthInterior {
         let open_z = s.z - 2.4;
         let rings = detail.max(8);
 
-        let dome = ellipsoid_band(centre, radii, rings, -0.55, 1.0, open_z);
+        // The cavity is seen from inside: its walls face inwards, so players that cull back
+        // faces (three.js, Blender with backface culling) show them.
+        let dome = inward(ellipsoid_band(centre, radii, rings, -0.55, 1.0, open_z));
         let curtain = back_wall(
             Vec3::new(0.0, s.y, centre.z - 0.55 * radii.z),
             1.2 * radii.x,
             (s.y - 3.6, s.y + 0.6),
         );
         let cavity_upper = merge(&[dome, curtain]);
-        let cavity_lower = ellipsoid_band(centre, radii * 0.95, rings, -1.0, 0.45, open_z);
+        let cavity_lower = inward(ellipsoid_band(centre, radii * 0.95, rings, -1.0, 0.45, open_z));
         let teeth_upper = teeth(&arch, arch_front, arch_half, (s.y - 0.55, s.y + 0.6), 10, true);
         // The lower arch behind the upper one (the overbite), so the two rows never cross.
         let teeth_lower = teeth(
@@ -238,6 +241,15 @@ fn cuboid(positions: Vec<Vec3>) -> Mesh {
         for t in &mut mesh.triangles {
             t.swap(1, 2);
         }
+    }
+    mesh.recompute_normals();
+    mesh
+}
+
+/// `mesh` with its winding (and normals) turned to face the other way.
+fn inward(mut mesh: Mesh) -> Mesh {
+    for t in &mut mesh.triangles {
+        t.swap(1, 2);
     }
     mesh.recompute_normals();
     mesh
