@@ -70,7 +70,7 @@ pub fn key_frames(times_s: &[f32], meshes: &[MeshFrames], tolerance_cm: f32) -> 
 }
 
 /// [`key_frames`] one frame at a time, for animations too long to hold: it keeps the frames
-/// since the last key (at most [`MAX_RUN`] + 1) and every key frame, and picks the same keys.
+/// since the last key (at most 49) and every key frame, and picks the same keys.
 #[derive(Debug, Clone)]
 pub struct KeyRecorder {
     tolerance_cm: f32,
