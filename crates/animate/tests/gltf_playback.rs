@@ -524,6 +524,7 @@ fn the_gltf_colours_are_the_heads_linear_vertex_colours() {
             "nasion {forehead:?} vs skin {skin:?}"
         );
     }
+    validate_clean(&[dir.join("c.glb")]);
 }
 
 #[test]
@@ -635,4 +636,5 @@ fn an_exported_head_imports_back_with_its_colours_and_parts() {
     for (p, q) in rest(&a).iter().zip(rest(&b)) {
         assert!(p.distance(q) < 1e-4, "teeth moved in the round trip: {p} vs {q}");
     }
+    validate_clean(&[dir.join("first.glb"), dir.join("second.glb")]);
 }

@@ -732,5 +732,8 @@ fn reimport_reads_the_skin_alone_with_its_colours_and_each_other_mesh_as_a_part(
     }
     assert_eq!(teeth_read.colors.as_deref(), Some(&tooth_colors[..]));
     assert_eq!(head.parts[0].colors, None);
+    if let Some(report) = khronos_validate(std::slice::from_ref(&path)) {
+        assert!(report.contains(": 0 errors, 0 warnings,"), "{report}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
