@@ -47,6 +47,8 @@ pub struct FrameOutputs {
     pub thumbnail_width: Option<u32>,
     /// Keep every full image (for callers that compose them, e.g. Fig. 4's sheet).
     pub keep_images: bool,
+    /// Hand every frame's pose, in order, to this recorder of an exact glTF playback.
+    pub record: Option<std::sync::Arc<std::sync::Mutex<crate::gltf_out::ExactRecorder>>>,
 }
 
 /// Busy time of each stage over a whole export.
@@ -247,6 +249,12 @@ fn encode_stage(
         busy += t.elapsed();
         if outputs.keep_images {
             report.images.push(r.image);
+        }
+        if let Some(record) = &outputs.record {
+            // A recorder poisoned by a panic elsewhere has nothing more to keep.
+            if let Ok(mut record) = record.lock() {
+                record.push(r.job.index, &r.job.pose);
+            }
         }
         report.landmarks_px.push(r.landmarks);
         report.status.push((r.job.muscles, r.job.rigid));

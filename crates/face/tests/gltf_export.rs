@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use face::export::gltf::{
-    GltfExportError, GltfScene, MorphTarget, WeightsAnimation, glb_bytes, save, save_glb, save_gltf, write_glb,
+    ExtraMesh, GltfExportError, GltfScene, MorphTarget, WeightsAnimation, glb_bytes, save, save_glb, save_gltf,
+    write_glb,
 };
 use face::{HeadParams, Landmarks68, Mesh, compute_normals, generate_head, load_gltf};
 use glam::{Vec2, Vec3};
@@ -128,7 +129,7 @@ fn glb_reads_back_with_targets_animation_colours_and_landmarks() {
     let animation = animation();
     let colors = colors(&mesh);
     let eye = eye();
-    let extra = [("eye_right", &eye, None)];
+    let extra = [ExtraMesh::new("eye_right", &eye, None)];
     let scene = GltfScene {
         mesh: &mesh,
         colors: Some(&colors),
@@ -224,11 +225,10 @@ fn glb_reads_back_with_targets_animation_colours_and_landmarks() {
         compute_normals(&target.positions, &mesh.triangles, &mut target_normals);
         let normal_deltas: Vec<Vec3> = normals.unwrap().map(Vec3::from).collect();
         for (v, delta) in normal_deltas.iter().enumerate() {
-            assert_close(
-                *delta,
-                target_normals[v] - base_normals[v],
-                &format!("{} NORMAL[{v}]", target.name),
-            );
+            // Turns below 1e-4 are written as none (so the deltas stay sparse).
+            let expected = target_normals[v] - base_normals[v];
+            let expected = if expected.length() < 1e-4 { Vec3::ZERO } else { expected };
+            assert_close(*delta, expected, &format!("{} NORMAL[{v}]", target.name));
         }
     }
     assert_eq!(read_targets, 3);
@@ -381,7 +381,7 @@ fn khronos_validator_finds_no_errors() {
     let animation = animation();
     let colors = colors(&mesh);
     let eye = eye();
-    let extra = [("eye_right", &eye, None)];
+    let extra = [ExtraMesh::new("eye_right", &eye, None)];
     let scene = GltfScene {
         mesh: &mesh,
         colors: Some(&colors),
@@ -414,8 +414,8 @@ fn khronos_validator_finds_no_errors() {
     };
     let [right, left] = &head.eyes;
     let eyes = [
-        ("eye_right", &right.mesh, Some(&right.colors[..])),
-        ("eye_left", &left.mesh, Some(&left.colors[..])),
+        ExtraMesh::new("eye_right", &right.mesh, Some(&right.colors[..])),
+        ExtraMesh::new("eye_left", &left.mesh, Some(&left.colors[..])),
     ];
     let targets = [jaw];
     let scene = GltfScene {
@@ -662,7 +662,7 @@ fn bad_input_is_a_typed_error_and_writes_nothing() {
 
     let mut eye_nan = eye();
     eye_nan.normals[1] = Vec3::splat(f32::NAN);
-    let extra = [("eye_left", &eye_nan, None)];
+    let extra = [ExtraMesh::new("eye_left", &eye_nan, None)];
     assert_rejected(
         &GltfScene {
             extra_meshes: &extra,
@@ -686,5 +686,54 @@ fn bad_input_is_a_typed_error_and_writes_nothing() {
     );
     assert!(save_gltf(&GltfScene::new(&mesh), &dir.join("missing/head.gltf")).is_err());
     assert!(files_in(&dir).is_empty());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn reimport_reads_the_skin_alone_with_its_colours_and_each_other_mesh_as_a_part() {
+    let dir = scratch("reimport");
+    let mesh = grid(9, 7);
+    let colors = colors(&mesh);
+    let eye = eye();
+    let mut teeth = eye.clone();
+    for p in &mut teeth.positions {
+        *p += Vec3::new(-4.0, -3.0, 0.5);
+    }
+    let tooth_colors = vec![[0.8, 0.78, 0.7]; teeth.vertex_count()];
+    let extra = [
+        ExtraMesh::new("eye_right", &eye, None),
+        ExtraMesh::new("teeth_upper", &teeth, Some(&tooth_colors)),
+    ];
+    let scene = GltfScene {
+        mesh: &mesh,
+        colors: Some(&colors),
+        extra_meshes: &extra,
+        landmarks68: Some(landmarks(&mesh)),
+        ..GltfScene::new(&mesh)
+    };
+    let path = dir.join("head.glb");
+    save(&scene, &path).unwrap();
+    let head = load_gltf(&path).unwrap();
+    // The skin alone: the eyeball and teeth are not merged into it.
+    assert_eq!(head.mesh.vertex_count(), mesh.vertex_count());
+    assert_eq!(head.mesh.triangles, mesh.triangles);
+    assert_eq!(head.landmarks, Some(landmarks(&mesh)));
+    assert_eq!(
+        head.colors.as_deref(),
+        Some(&colors[..]),
+        "COLOR_0 read back as written (linear)"
+    );
+    let names: Vec<&str> = head.parts.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["eye_right", "teeth_upper"]);
+    let teeth_read = &head.parts[1];
+    assert_eq!(teeth_read.mesh.triangles, teeth.triangles);
+    for (a, b) in teeth_read.mesh.positions.iter().zip(&teeth.positions) {
+        assert!(a.distance(*b) < 1e-5, "teeth vertex {a} vs {b}");
+    }
+    assert_eq!(teeth_read.colors.as_deref(), Some(&tooth_colors[..]));
+    assert_eq!(head.parts[0].colors, None);
+    if let Some(report) = khronos_validate(std::slice::from_ref(&path)) {
+        assert!(report.contains(": 0 errors, 0 warnings,"), "{report}");
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -24,6 +24,9 @@
 //!    midline vertices (nose, lips), vertices nearest parametric targets (brows, vermilion
 //!    border, alae) and the outermost forward-facing vertices round the face (jaw line).
 //!    Regions, colours, jaw weights, the jaw hinge and tissue depths follow from the same fields.
+//! 6. **Mouth interior.** Separate meshes behind the lips, placed from the mouth's landmarks: a
+//!    cavity (dome and back wall on the skull, bowl on the jaw), two rows of teeth and a tongue
+//!    (see [`MouthInterior`]); the skin's topology does not change.
 //!
 //! Every identity (preset) uses the average head's step counts, so heads of one resolution
 //! share one topology: only positions differ.
@@ -33,6 +36,7 @@ mod eyeball;
 mod generate;
 mod grid;
 mod layout;
+mod mouth;
 mod params;
 mod region;
 mod sculpt;
@@ -40,6 +44,7 @@ mod tissue;
 
 pub use eyeball::{EyeRegion, Eyeball};
 pub use generate::{MAX_RESOLUTION, MIN_RESOLUTION, generate_head};
+pub use mouth::{Carrier, MouthInterior, MouthPart};
 pub use params::HeadParams;
 pub use region::Region;
 
@@ -104,10 +109,13 @@ pub struct GeneratedHead {
     pub landmarks: Landmarks68,
     /// What part of the face each vertex belongs to.
     pub regions: Vec<Region>,
-    /// A suggested skin colour per vertex, linear RGB (lips redder, brows and hair darker).
+    /// A suggested skin colour per vertex, linear RGB as glTF's `COLOR_0` (lips redder, brows and
+    /// hair darker; designed in sRGB from [`HeadParams::skin_color`] and converted).
     pub colors: Vec<[f32; 3]>,
     /// The eyeballs, [right, left].
     pub eyes: [Eyeball; 2],
+    /// The mouth interior behind the lips: cavity, teeth, tongue (separate meshes).
+    pub mouth: MouthInterior,
     /// The lid margins, [right eye, left eye].
     pub lids: [EyeLids; 2],
     /// The lip contours.
