@@ -443,16 +443,23 @@ fn open_jaw_at(resolution: usize) {
             if inside(&outer, oc + (p - oc) / 1.15) {
                 continue;
             }
-            // (Below the jaw line's corners a ray may miss the head altogether.)
-            match first_hit(meshes, p.extend(40.0), -Vec3::Z) {
-                Some((name, _)) if name != "head" && !name.starts_with("eye") => poked.push((p, name)),
+            // A part pokes through where the ray meets it before the skin that faces the ray. (Below
+            // the jaw line's corners a ray may miss the head altogether; where no skin faces it at
+            // all, it passes through the mouth's own opening, whose corners on the coarsest head
+            // reach past the scaled lip outline.)
+            let skin: Vec<Posed> = meshes.iter().filter(|(n, _, _)| n == "head").cloned().collect();
+            let face = first_hit(&skin, p.extend(40.0), -Vec3::Z).map(|(_, d)| d);
+            match (first_hit(meshes, p.extend(40.0), -Vec3::Z), face) {
+                (Some((name, d)), Some(front)) if name != "head" && !name.starts_with("eye") && d < front => {
+                    poked.push((p, name))
+                }
                 _ => {}
             }
         }
     }
     assert!(
         poked.is_empty(),
-        "the interior shows outside the lips: {:?}",
+        "at {resolution} vertices the interior shows outside the lips: {:?}",
         &poked[..poked.len().min(8)]
     );
 

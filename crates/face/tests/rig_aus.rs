@@ -417,3 +417,32 @@ fn the_shipped_layout_has_every_muscle_the_au_table_names() {
     }
     let _ = Landmarks68::NOSE_TIP;
 }
+
+/// The head and eye AUs turn the way their names say, in the face's frame (it looks along +z, y up,
+/// the subject's left at +x): 53 lifts the nose, 54 lowers it, 51 turns it to the subject's left,
+/// 55 tilts the crown to the left; 63 turns the gaze up, 61 to the left.
+#[test]
+fn head_and_eye_turns_go_where_their_names_say() {
+    let turned = |aus: &str, head: bool, v: Vec3| {
+        let mut f = default_face();
+        f.pose(aus).unwrap_or_else(|e| panic!("{aus}: {e}"));
+        if head {
+            f.head_rotation() * v
+        } else {
+            f.eye_rotation() * v
+        }
+    };
+    let (front, up) = (Vec3::Z, Vec3::Y);
+    assert!(turned("53E", true, front).y > 0.3, "53 head up lifts the nose");
+    assert!(turned("54E", true, front).y < -0.3, "54 head down lowers the nose");
+    assert!(
+        turned("51E", true, front).x > 0.3,
+        "51 turns the head to the subject's left"
+    );
+    assert!(
+        turned("55E", true, up).x > 0.3,
+        "55 tilts the crown to the subject's left"
+    );
+    assert!(turned("63E", false, front).y > 0.3, "63 eyes up");
+    assert!(turned("61E", false, front).x > 0.3, "61 eyes left");
+}

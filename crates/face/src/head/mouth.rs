@@ -72,9 +72,10 @@ impl MouthInterior {
     pub(crate) fn new(frame: MouthFrame, detail: usize) -> Self {
         let s = frame.stomion;
         let w = frame.half_width.max(1.0);
-        // The dental arch: its front 0.9 cm behind the inner lip line, bending back as a parabola.
+        // The dental arch: its front 0.9 cm behind the inner lip line, bending back as a parabola;
+        // narrower than the mouth (the premolars sit inside the corners, which move in as they pucker).
         let arch_front = s.z - 0.9;
-        let arch_half = 0.96 * w;
+        let arch_half = 0.85 * w;
         let bend = 1.75 / (arch_half * arch_half);
         let arch = |x: f32, z0: f32| Vec2::new(x, z0 - bend * x * x);
         // The cavity: an ellipsoid behind the arch, wider than the mouth, opened at the front.

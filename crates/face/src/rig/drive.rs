@@ -163,23 +163,26 @@ impl Face {
         out
     }
 
-    /// The head's rigid rotation for the head AUs (51-58): yaw, pitch, roll at 1 = 30 degrees.
+    /// The head's rigid rotation for the head AUs (51-58): yaw, pitch, roll at 1 = 30 degrees. The
+    /// face looks along +z with y up, so a positive turn about +y takes the nose to the subject's
+    /// left (51), and up (53) and a tilt to the left (55) are negative turns about +x and +z.
     pub fn head_rotation(&self) -> Quat {
         let r = 30f32.to_radians();
         Quat::from_euler(
             glam::EulerRot::YXZ,
             self.rigid.head_yaw * r,
-            self.rigid.head_pitch * r,
-            self.rigid.head_roll * r,
+            -self.rigid.head_pitch * r,
+            -self.rigid.head_roll * r,
         )
     }
-    /// The eyes' rotation for the eye AUs (61-66): yaw and pitch at 1 = 30 degrees.
+    /// The eyes' rotation for the eye AUs (61-66): yaw and pitch at 1 = 30 degrees (up, 63, is a
+    /// negative turn about +x, as for the head).
     pub fn eye_rotation(&self) -> Quat {
         let r = 30f32.to_radians();
         Quat::from_euler(
             glam::EulerRot::YXZ,
             self.rigid.eyes_yaw * r,
-            self.rigid.eyes_pitch * r,
+            -self.rigid.eyes_pitch * r,
             0.0,
         )
     }
