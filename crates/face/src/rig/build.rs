@@ -78,7 +78,7 @@ impl Default for RigConfig {
             head_falloff: 1.75,
             lid_reach_cm: [1.0, 0.6],
             commissure_limit_stretch: 4.0,
-            commissure_reach_cm: 0.75,
+            commissure_reach_cm: 0.6,
             commissure_shape: 4.0,
             tissue_min_thickness: 0.8,
         }
