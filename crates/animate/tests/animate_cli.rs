@@ -4,7 +4,6 @@
 
 mod common;
 
-use std::path::PathBuf;
 use std::process::Command;
 
 use common::*;
@@ -237,38 +236,6 @@ fn the_gltf_has_a_target_per_au_and_side_and_arkit_names() {
     let times: Vec<f32> = r.read_inputs().unwrap().collect();
     assert_eq!(times.len(), 3);
     khronos_validate(&[path]);
-}
-
-/// Runs `.ci/gltf-validate.mjs`; skipped (with a note) when node or the package is missing,
-/// unless `TENSION_REQUIRE_GLTF_VALIDATOR=1`.
-fn khronos_validate(files: &[PathBuf]) {
-    let root = &workspace_root();
-    let package = root.join(".ci/node/node_modules/gltf-validator");
-    let required = std::env::var("TENSION_REQUIRE_GLTF_VALIDATOR").is_ok_and(|v| v == "1");
-    let node = Command::new("node")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !node || !package.is_dir() {
-        assert!(
-            !required,
-            "TENSION_REQUIRE_GLTF_VALIDATOR=1 but node or .ci/node/node_modules/gltf-validator is missing"
-        );
-        println!("skipped: gltf-validator not installed");
-        return;
-    }
-    let out = Command::new("node")
-        .arg(root.join(".ci/gltf-validate.mjs"))
-        .args(files)
-        .output()
-        .unwrap();
-    let text = format!(
-        "{}{}",
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
-    println!("{text}");
-    assert!(out.status.success(), "glTF Validator found errors:\n{text}");
 }
 
 /// Runs `animate` with `args`, expects a failure with a message containing `says`, and no file written.

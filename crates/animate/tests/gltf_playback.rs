@@ -7,7 +7,6 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use common::*;
 use glam::Vec3;
@@ -134,29 +133,7 @@ fn obj_positions(path: &Path) -> Vec<Vec3> {
 
 /// The Khronos validator on `files`: no errors and no warnings.
 fn validate_clean(files: &[PathBuf]) {
-    let root = workspace_root();
-    let package = root.join(".ci/node/node_modules/gltf-validator");
-    let required = std::env::var("TENSION_REQUIRE_GLTF_VALIDATOR").is_ok_and(|v| v == "1");
-    let node = Command::new("node")
-        .arg("--version")
-        .output()
-        .is_ok_and(|o| o.status.success());
-    if !node || !package.is_dir() {
-        assert!(
-            !required,
-            "TENSION_REQUIRE_GLTF_VALIDATOR=1 but the validator is missing"
-        );
-        println!("skipped: gltf-validator not installed");
-        return;
-    }
-    let out = Command::new("node")
-        .arg(root.join(".ci/gltf-validate.mjs"))
-        .args(files)
-        .output()
-        .unwrap();
-    let text = String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
-    println!("{text}");
-    assert!(out.status.success(), "glTF Validator found errors:\n{text}");
+    let Some(text) = khronos_validate(files) else { return };
     for f in files {
         let line = text
             .lines()

@@ -147,3 +147,33 @@ pub(crate) fn read_landmarks(path: &Path) -> (u32, u32, Vec<Frame2d>) {
         .collect();
     (w, h, frames)
 }
+
+/// Runs the Khronos glTF Validator (`.ci/gltf-validate.mjs`) on `files` and asserts it found no
+/// errors; returns its report, or `None` (with a note) when node or the package is missing, which
+/// fails instead under `TENSION_REQUIRE_GLTF_VALIDATOR=1`.
+pub(crate) fn khronos_validate(files: &[PathBuf]) -> Option<String> {
+    let root = workspace_root();
+    let package = root.join(".ci/node/node_modules/gltf-validator");
+    let required = std::env::var("TENSION_REQUIRE_GLTF_VALIDATOR").is_ok_and(|v| v == "1");
+    let node = Command::new("node")
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !node || !package.is_dir() {
+        assert!(
+            !required,
+            "TENSION_REQUIRE_GLTF_VALIDATOR=1 but node or .ci/node/node_modules/gltf-validator is missing"
+        );
+        println!("skipped: gltf-validator not installed");
+        return None;
+    }
+    let out = Command::new("node")
+        .arg(root.join(".ci/gltf-validate.mjs"))
+        .args(files)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+    println!("{text}");
+    assert!(out.status.success(), "glTF Validator found errors:\n{text}");
+    Some(text)
+}
