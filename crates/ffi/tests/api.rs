@@ -475,9 +475,12 @@ fn setting_muscle_activations_moves_that_side_and_reads_back() {
     ok(unsafe { tension_face_begin_muscle_activations(face.0, relaxed.as_ptr(), relaxed.len()) });
     assert_eq!(face.step_to_end().len(), 4);
     assert!(face.muscle_status().iter().all(|&v| v == 0.0));
+    // Back within the solver's stopping accuracy: each increment stops when the largest move is
+    // under 1e-3 of the mean arc, which on the default head leaves the relaxed corner about 0.04 cm
+    // short of rest (0.01 cm at 1e-4, 0.001 cm at 1e-5: the net itself keeps no memory of the smile).
     let back = corner_rise(&neutral, &face.landmarks());
     assert!(
-        back[1].abs() < 0.02,
+        back[1].abs() < 0.06,
         "relaxed, the corner is back within {} cm",
         back[1]
     );
