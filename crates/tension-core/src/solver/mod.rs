@@ -507,17 +507,18 @@ impl Solver {
     /// One relaxation sweep with Chebyshev weight `omega` (1 for none). On a non-finite result the
     /// state is left as it was.
     pub fn sweep_with(&mut self, omega: f32, sweep_no: u32) -> Result<SweepStats, SolveError> {
-        self.sweep_scaled(omega, 1.0, sweep_no)
-    }
-
-    /// [`Solver::sweep_with`] with every move scaled by `gamma_scale` (times the configured `gamma`).
-    fn sweep_scaled(&mut self, omega: f32, gamma_scale: f32, sweep_no: u32) -> Result<SweepStats, SolveError> {
         if self.config.backend == Backend::Gpu {
             #[cfg(feature = "gpu")]
             return gpu::sweep_with(self, omega, sweep_no);
             #[cfg(not(feature = "gpu"))]
             return Err(GpuError::NotBuilt.into());
         }
+        self.cpu_sweep(omega, 1.0, sweep_no)
+    }
+
+    /// One sweep on the CPU backends with every move scaled by `gamma_scale` (times the configured
+    /// `gamma`); the GPU path scales its batches' moves itself (`gpu::batch`).
+    fn cpu_sweep(&mut self, omega: f32, gamma_scale: f32, sweep_no: u32) -> Result<SweepStats, SolveError> {
         self.update_external_forces();
         if let Some(p) = self
             .forced
@@ -589,7 +590,7 @@ impl Solver {
         };
         for sweep in 0..max_sweeps {
             let (omega, accelerating) = schedule.plan();
-            let stats = self.sweep_scaled(omega, schedule.gamma_scale(), sweep)?;
+            let stats = self.cpu_sweep(omega, schedule.gamma_scale(), sweep)?;
             let observed = Observed {
                 residual_max: stats.residual_max,
                 residual_sq: stats.residual_sq,
