@@ -85,6 +85,18 @@ pub enum NetError {
         /// How many exist.
         count: usize,
     },
+    /// A rigid body's glide that turns further than [`crate::MAX_GLIDE_TURN_RAD`].
+    #[error("glide of rigid body {body} ({name}) turns {turn_rad} rad; at most {max_rad} rad")]
+    GlideOutOfRange {
+        /// Rigid body index.
+        body: usize,
+        /// Its name.
+        name: String,
+        /// The turn asked for, radians.
+        turn_rad: f32,
+        /// The largest turn allowed, radians.
+        max_rad: f32,
+    },
     /// A point that is constrained in two incompatible ways.
     #[error("point {index}: {why}")]
     InvalidPoint {

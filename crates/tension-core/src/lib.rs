@@ -10,7 +10,8 @@
 //!   centre, for sphincters), with heads on skin points.
 //! * The [`Solver`] moves each free point by its unbalanced force over the sum of its spring
 //!   constants, `dl = df / k`, sweep after sweep until equilibrium; bone points are fixed or carried
-//!   by a [`Hinge`]; flesh may not pass below its bone floor.
+//!   by a [`Hinge`] (with a [`Glide`] on top: a slide and a small turn); flesh may not pass below its
+//!   bone floor. Applied external forces (e.g. air pressure on a cheek) load free points.
 //! * [`Increments`] applies a change of muscle status in `n` increments of `1/n`, each a frame.
 //!
 //! ```
@@ -46,7 +47,7 @@ pub use error::{GpuError, NetError, SolveError};
 pub use increments::{Increment, IncrementPolicy, Increments, StatusChange};
 pub use muscle::{Fiber, Muscle, MuscleKind, fiber_pull, fiber_stiffness};
 pub use net::{FloorRecord, LawId, NO_FLOOR, NetBuilder, PointKind, SLICE, TensionNet};
-pub use rigid::{Hinge, RigidBody};
+pub use rigid::{Glide, Hinge, MAX_GLIDE_TURN_RAD, RigidBody};
 #[cfg(feature = "gpu")]
 pub use solver::gpu::{DEFAULT_SWEEPS_PER_READBACK, GpuSolver};
 pub use solver::{

@@ -1,5 +1,5 @@
 //! The GPU backend against the CPU reference: random sheets, one sweep and at convergence, masking,
-//! the bone floor, hinges, the sweep cap and non-finite input.
+//! the bone floor, hinges and glides, ramped forces, the sweep cap and non-finite input.
 //!
 //! Tolerances are relative to the net's mean arc rest length: [`ONE_SWEEP_TOL`] after one sweep
 //! (rounding only: the GPU may fuse multiply-adds and its square root and division may differ by an
@@ -332,6 +332,94 @@ fn a_hinge_carries_its_bone_points_and_the_flesh_follows_on_the_gpu() {
         }
         assert!(max_diff(&cpu, &g) <= CONVERGED_TOL);
     }
+}
+
+#[test]
+fn glides_and_forces_ramped_in_increments_match_the_reference_on_the_gpu() {
+    let Some(gpu) = gpu() else { return };
+    // A grid of skin over bone whose lower half of bone is a body (a toy jaw): it slides forward
+    // and turns about a vertical axis through a corner, while a pressure pushes a patch of skin out.
+    let (nx, ny) = (20usize, 14usize);
+    let mut b = NetBuilder::new();
+    let skin_law = b.add_law(SpringLaw::new(1.0, 1.6, 0.2)).unwrap();
+    let tissue = b.add_law(SpringLaw::new(0.05, 3.0, 0.5)).unwrap();
+    let at = |ix: usize, iy: usize| Vec3::new(ix as f32 * 0.2, iy as f32 * 0.2, 0.0);
+    let mut skin = Vec::new();
+    let mut jaw = Vec::new();
+    for iy in 0..ny {
+        for ix in 0..nx {
+            let s = b.add_point(at(ix, iy) + Vec3::Z * 0.5, PointKind::Skin).unwrap();
+            let bone = b.add_point(at(ix, iy), PointKind::Bone).unwrap();
+            b.add_arc(s, bone, tissue).unwrap();
+            if ix > 0 {
+                b.add_arc(skin[iy * nx + ix - 1], s, skin_law).unwrap();
+            }
+            if iy > 0 {
+                b.add_arc(skin[(iy - 1) * nx + ix], s, skin_law).unwrap();
+            }
+            skin.push(s);
+            if iy < ny / 2 {
+                jaw.push(bone);
+            }
+        }
+    }
+    let hinge = Hinge {
+        pivot: Vec3::new(2.0, 2.0, -2.0),
+        axis: Vec3::X,
+        angle_rad: 0.0,
+    };
+    let body = b.add_rigid_body("jaw", hinge, jaw.clone()).unwrap();
+    let net = b.build().unwrap();
+    let corner = net.rest_positions()[jaw[0] as usize];
+    let mut glide = Glide::turn_about(hinge.pivot, corner, Vec3::Y, 0.05);
+    glide.translation_cm += Vec3::new(0.0, 0.0, 0.15);
+    let patch: Vec<(u32, Vec3)> = (8..12)
+        .flat_map(|ix| (9..12).map(move |iy| (ix, iy)))
+        .map(|(ix, iy)| (skin[iy * nx + ix], Vec3::new(0.0, 0.0, 0.02)))
+        .collect();
+    let change = StatusChange {
+        hinge_angles: vec![(body, 0.1)],
+        glides: vec![(body, glide)],
+        forces: patch.clone(),
+        ..StatusChange::default()
+    };
+    let mut frames = [Vec::new(), Vec::new()];
+    let mut solvers = Vec::new();
+    for (k, backend) in [Backend::Reference, Backend::Gpu].into_iter().enumerate() {
+        let mut s = solver(&net, SolverConfig::default(), backend, &gpu);
+        s.apply_in_increments(&change, 3, IncrementPolicy::Converge, |inc, s| {
+            assert!(inc.report.converged, "{backend:?} increment {}", inc.step);
+            frames[k].push(s.positions().to_vec());
+        })
+        .unwrap();
+        solvers.push(s);
+    }
+    let mean = net.mean_rest_len();
+    for (step, (c, g)) in frames[0].iter().zip(&frames[1]).enumerate() {
+        let d = c
+            .iter()
+            .zip(g)
+            .map(|(p, q)| (Vec3::from_slice(p) - Vec3::from_slice(q)).length())
+            .fold(0.0f32, f32::max);
+        assert!(
+            d / mean <= CONVERGED_TOL,
+            "increment {}: GPU {d} cm from the reference",
+            step + 1
+        );
+    }
+    let g = &solvers[1];
+    // The carried bone points sit where the hinge and glide put them, on the GPU too.
+    let turned = Hinge {
+        angle_rad: 0.1,
+        ..hinge
+    };
+    for &p in &jaw {
+        let want = turned.transform_with(&glide, net.rest_positions()[p as usize]);
+        assert!((g.position(p) - want).length() < 1.0e-5);
+    }
+    // The pushed patch bulged outwards.
+    let (p, _) = patch[4];
+    assert!(g.position(p).z - net.rest_positions()[p as usize].z > 0.01);
 }
 
 #[test]

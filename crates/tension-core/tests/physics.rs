@@ -1,5 +1,5 @@
 //! Physical facts the solver must get right: equilibria, dl = df / k, reflection along arcs, masking,
-//! increments, the bone floor, hinges, determinism and errors.
+//! increments, the bone floor, hinges and glides, determinism and errors.
 
 use glam::{Quat, Vec3};
 use tension_core::synthetic::{SheetSpec, sheet};
@@ -290,6 +290,173 @@ fn a_hinge_turns_its_points_rigidly_and_the_flesh_follows() {
     // The skin point, held by one arc, follows the bone point it hangs on.
     let d = (s.position(skin) - s.position(pts[0])).length();
     assert!((d - 0.5).abs() < 1.0e-3, "skin follows the jaw: {d}");
+}
+
+/// A strip of bone points on a body (a hinge about x through the origin), skin 0.5 cm above each,
+/// tied to it and to its neighbours: a toy jaw.
+fn jaw_strip(n: usize) -> (TensionNet, u32, Vec<u32>, Vec<u32>) {
+    let mut b = NetBuilder::new();
+    let l = b.add_law(law(1.0, 2.0)).unwrap();
+    let bones: Vec<u32> = (0..n)
+        .map(|k| {
+            b.add_point(Vec3::new(k as f32 * 0.3, -1.0, 1.0), PointKind::Bone)
+                .unwrap()
+        })
+        .collect();
+    let skins: Vec<u32> = (0..n)
+        .map(|k| {
+            b.add_point(Vec3::new(k as f32 * 0.3, -1.0, 1.5), PointKind::Skin)
+                .unwrap()
+        })
+        .collect();
+    // Each skin point hangs on its own bone point and, slanted, on its neighbours' (so it cannot
+    // swing about one bone point like a pendulum), and on its skin neighbours.
+    for k in 0..n {
+        b.add_arc(bones[k], skins[k], l).unwrap();
+        if k > 0 {
+            b.add_arc(skins[k - 1], skins[k], l).unwrap();
+            b.add_arc(bones[k - 1], skins[k], l).unwrap();
+            b.add_arc(bones[k], skins[k - 1], l).unwrap();
+        }
+    }
+    let hinge = Hinge {
+        pivot: Vec3::ZERO,
+        axis: Vec3::X,
+        angle_rad: 0.0,
+    };
+    let body = b.add_rigid_body("jaw", hinge, bones.clone()).unwrap();
+    (b.build().unwrap(), body, bones, skins)
+}
+
+#[test]
+fn a_glide_slides_and_turns_a_body_rigidly_on_top_of_its_hinge_and_the_flesh_follows() {
+    let (net, body, bones, skins) = jaw_strip(6);
+    let rest = net.rest_positions().to_vec();
+    let mut s = Solver::new(net, tight());
+    let angle = 0.2f32;
+    s.set_hinge_angle(body, angle).unwrap();
+    // A turn of 0.1 rad about a vertical axis through the first bone point, then 0.5 cm forward.
+    let centre = rest[bones[0] as usize];
+    let mut glide = Glide::turn_about(Vec3::ZERO, centre, Vec3::Y, 0.1);
+    glide.translation_cm += Vec3::new(0.0, 0.0, 0.5);
+    s.set_glide(body, glide).unwrap();
+    assert_eq!(s.glides()[body as usize], glide);
+    let hinge = Quat::from_axis_angle(Vec3::X, angle);
+    let yaw = Quat::from_rotation_y(0.1);
+    for (a, &pa) in bones.iter().enumerate() {
+        // The hinge turns first, then the yaw about the (rest) centre, then the slide.
+        let turned = hinge * rest[pa as usize];
+        let want = centre + yaw * (turned - centre) + Vec3::new(0.0, 0.0, 0.5);
+        assert!(
+            (s.position(pa) - want).length() < 1.0e-5,
+            "bone {a}: {} vs {want}",
+            s.position(pa)
+        );
+        for &pb in &bones[a + 1..] {
+            let before = (rest[pa as usize] - rest[pb as usize]).length();
+            let after = (s.position(pa) - s.position(pb)).length();
+            assert!((before - after).abs() < 1.0e-5, "distance changed {before} -> {after}");
+        }
+    }
+    assert!(s.solve().unwrap().converged);
+    for (&bp, &sp) in bones.iter().zip(&skins) {
+        let d = (s.position(sp) - s.position(bp)).length();
+        assert!((d - 0.5).abs() < 1.0e-3, "skin follows the glide: {d}");
+    }
+    // Back to no glide: the body is where the hinge alone puts it.
+    s.set_glide(body, Glide::NONE).unwrap();
+    for &p in &bones {
+        assert!((s.position(p) - hinge * rest[p as usize]).length() < 1.0e-5);
+    }
+}
+
+#[test]
+fn glides_and_forces_ramped_in_n_increments_end_where_one_step_does() {
+    let (net, body, bones, skins) = jaw_strip(8);
+    let push = Vec3::new(0.0, 0.3, 0.2);
+    let change = StatusChange {
+        hinge_angles: vec![(body, 0.15)],
+        glides: vec![(body, Glide::translation(Vec3::new(0.1, 0.0, 0.6)))],
+        forces: vec![(skins[3], push), (skins[4], push)],
+        ..StatusChange::default()
+    };
+    let mut one = Solver::new(net.clone(), tight());
+    let r = one
+        .apply_in_increments(&change, 1, IncrementPolicy::Converge, |_, _| {})
+        .unwrap();
+    assert!(r[0].report.converged, "{r:?}");
+    let mut many = Solver::new(net, tight());
+    let mut slides = Vec::new();
+    let mut pushes = Vec::new();
+    many.apply_in_increments(&change, 5, IncrementPolicy::Converge, |_, s| {
+        slides.push(s.glides()[body as usize].translation_cm.z);
+        pushes.push(s.applied_force(skins[3]).y);
+    })
+    .unwrap();
+    // Each increment takes a fifth of the way, and the last ends exactly at the targets.
+    for (k, (z, f)) in slides.iter().zip(&pushes).enumerate() {
+        let t = (k + 1) as f32 / 5.0;
+        assert!(
+            (z - 0.6 * t).abs() < 1.0e-6 && (f - 0.3 * t).abs() < 1.0e-6,
+            "increment {k}: {z} {f}"
+        );
+    }
+    assert_eq!(many.glides()[body as usize], change.glides[0].1);
+    assert_eq!(many.applied_force(skins[4]), push);
+    let worst = one
+        .positions()
+        .iter()
+        .zip(many.positions())
+        .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
+        .fold(0.0f32, f32::max);
+    // Both stop within the solver's tolerance of the same equilibrium (a residual move of 1e-6 of
+    // the mean arc, some sweeps from the end): 10 um apart is the path, not the stopping rule.
+    assert!(worst < 1.0e-3, "5 increments end {worst} cm from one step");
+    // The forced skin moved along the push, beyond what the slide carried it.
+    let moved = one.position(skins[3]) - one.position(bones[3]);
+    assert!(moved.y > 0.05, "the push lifted the skin off its bone: {moved}");
+}
+
+#[test]
+fn bad_glides_and_forces_are_typed_errors_and_change_nothing() {
+    let (net, body, bones, _) = jaw_strip(4);
+    let mut s = Solver::new(net, tight());
+    let before = s.positions().to_vec();
+    let nan = Glide::translation(Vec3::new(f32::NAN, 0.0, 0.0));
+    assert!(matches!(s.set_glide(body, nan), Err(NetError::NotFinite { .. })));
+    let far = Glide {
+        translation_cm: Vec3::ZERO,
+        turn_rad: Vec3::new(0.0, 2.0, 0.0),
+    };
+    assert!(matches!(
+        s.set_glide(body, far),
+        Err(NetError::GlideOutOfRange { body: 0, .. })
+    ));
+    assert!(matches!(s.set_glide(9, Glide::NONE), Err(NetError::UnknownId { .. })));
+    // The same through a status change: validated before the first increment, nothing moves.
+    for change in [
+        StatusChange {
+            glides: vec![(body, Glide::translation(Vec3::new(0.0, 0.0, 0.5))), (body, nan)],
+            ..StatusChange::default()
+        },
+        StatusChange {
+            glides: vec![(body, far)],
+            ..StatusChange::default()
+        },
+        StatusChange {
+            forces: vec![(bones[0], Vec3::new(0.0, f32::INFINITY, 0.0))],
+            ..StatusChange::default()
+        },
+        StatusChange {
+            forces: vec![(999, Vec3::Y)],
+            ..StatusChange::default()
+        },
+    ] {
+        let r = s.apply_in_increments(&change, 3, IncrementPolicy::Converge, |_, _| {});
+        assert!(matches!(r, Err(SolveError::Input(_))), "{change:?}: {r:?}");
+    }
+    assert_eq!(s.positions(), &before[..]);
+    assert_eq!(s.glides()[body as usize], Glide::NONE);
 }
 
 #[test]

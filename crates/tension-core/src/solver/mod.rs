@@ -1,4 +1,4 @@
-//! The force-reflection solver: state, inputs (activations, forces, hinge angles) and the sweep loop.
+//! The force-reflection solver: state, inputs (activations, forces, hinge angles, glides) and the sweep loop.
 //!
 //! [`Solver`] owns a [`TensionNet`] and its changing state. [`Solver::solve`] repeats relaxation
 //! sweeps from the last state (a warm start) until the largest residual move falls below a tolerance
@@ -18,6 +18,7 @@ mod wave;
 
 use crate::error::{GpuError, NetError, SolveError};
 use crate::net::{FloorRecord, NO_BODY, NO_FLOOR, TensionNet};
+use crate::rigid::Glide;
 use glam::Vec3;
 use schedule::{Observed, Schedule, Step};
 
@@ -235,7 +236,7 @@ pub(crate) struct WaveParts<'a> {
     pub forced: &'a [u32],
 }
 
-/// The tension net in motion: positions, muscle activations, applied forces and hinge angles.
+/// The tension net in motion: positions, muscle activations, applied forces, hinge angles and glides.
 #[derive(Debug, Clone)]
 pub struct Solver {
     net: TensionNet,
@@ -247,6 +248,7 @@ pub struct Solver {
     floors: Vec<FloorRecord>,
     activations: Vec<f32>,
     hinge_angles: Vec<f32>,
+    glides: Vec<Glide>,
     applied: Vec<(u32, Vec3)>,
     forced: Vec<u32>,
     pool: Option<std::sync::Arc<rayon::ThreadPool>>,
@@ -262,6 +264,7 @@ impl Solver {
         let floors = net.floors.clone();
         let activations = vec![0.0; net.muscles.len()];
         let hinge_angles = net.bodies.iter().map(|b| b.hinge.angle_rad).collect();
+        let glides = vec![Glide::NONE; net.bodies.len()];
         let mut s = Self {
             prev: x.clone(),
             out: x.clone(),
@@ -274,6 +277,7 @@ impl Solver {
             floors,
             activations,
             hinge_angles,
+            glides,
             applied: Vec::new(),
             forced: Vec::new(),
             net,
@@ -323,6 +327,16 @@ impl Solver {
     /// Angle of each rigid body's hinge, radians.
     pub fn hinge_angles(&self) -> &[f32] {
         &self.hinge_angles
+    }
+    /// Each rigid body's glide on top of its hinge.
+    pub fn glides(&self) -> &[Glide] {
+        &self.glides
+    }
+    /// The external force applied to a point ([`Solver::set_external_force`]); zero where none is.
+    pub fn applied_force(&self, point: u32) -> Vec3 {
+        self.applied
+            .binary_search_by_key(&point, |a| a.0)
+            .map_or(Vec3::ZERO, |k| self.applied[k].1)
     }
 
     /// Sets a muscle's activation; NaN or outside [0, 1] is an error and changes nothing.
@@ -390,9 +404,40 @@ impl Solver {
         Ok(())
     }
 
-    /// Applies an external force (force units) to a free point, replacing any earlier one there.
-    /// A non-finite force is an error and changes nothing.
-    pub fn set_external_force(&mut self, point: u32, force: Vec3) -> Result<(), NetError> {
+    /// Checks a glide without applying it: the body exists, the glide is finite and turns at
+    /// most [`crate::MAX_GLIDE_TURN_RAD`].
+    pub(crate) fn check_glide(&self, body: u32, glide: &Glide) -> Result<(), NetError> {
+        let b = self.net.bodies.get(body as usize).ok_or(NetError::UnknownId {
+            what: "rigid body",
+            index: body as usize,
+            count: self.net.bodies.len(),
+        })?;
+        let mut components = glide
+            .translation_cm
+            .to_array()
+            .into_iter()
+            .chain(glide.turn_rad.to_array());
+        if let Some(value) = components.find(|v| !v.is_finite()) {
+            return Err(NetError::NotFinite {
+                what: "glide of body",
+                index: body as usize,
+                value,
+            });
+        }
+        let turn_rad = glide.turn_rad.length();
+        if turn_rad > crate::rigid::MAX_GLIDE_TURN_RAD {
+            return Err(NetError::GlideOutOfRange {
+                body: body as usize,
+                name: b.name.clone(),
+                turn_rad,
+                max_rad: crate::rigid::MAX_GLIDE_TURN_RAD,
+            });
+        }
+        Ok(())
+    }
+
+    /// Checks an external force without applying it: the point exists and the force is finite.
+    pub(crate) fn check_external_force(&self, point: u32, force: Vec3) -> Result<(), NetError> {
         if point as usize >= self.x.len() {
             return Err(NetError::PointOutOfRange {
                 what: "external force",
@@ -407,11 +452,37 @@ impl Solver {
                 value,
             });
         }
+        Ok(())
+    }
+
+    /// Applies an external force (force units) to a free point, replacing any earlier one there.
+    /// A non-finite force is an error and changes nothing.
+    pub fn set_external_force(&mut self, point: u32, force: Vec3) -> Result<(), NetError> {
+        self.check_external_force(point, force)?;
         self.applied.retain(|(p, _)| *p != point);
         if force != Vec3::ZERO {
             self.applied.push((point, force));
             self.applied.sort_by_key(|a| a.0);
         }
+        Ok(())
+    }
+
+    /// Applies several external forces at once, as [`Solver::set_external_force`] each in turn
+    /// (a later entry for the same point wins); checked first, so an error changes nothing.
+    pub fn set_external_forces(&mut self, forces: &[(u32, Vec3)]) -> Result<(), NetError> {
+        for &(p, f) in forces {
+            self.check_external_force(p, f)?;
+        }
+        let mut named: Vec<(u32, Vec3)> = forces.to_vec();
+        // A stable sort keeps the entries of one point in their order: the last one wins.
+        named.sort_by_key(|a| a.0);
+        named.reverse();
+        named.dedup_by_key(|a| a.0);
+        named.reverse();
+        self.applied
+            .retain(|(p, _)| named.binary_search_by_key(p, |a| a.0).is_err());
+        self.applied.extend(named.into_iter().filter(|a| a.1 != Vec3::ZERO));
+        self.applied.sort_by_key(|a| a.0);
         Ok(())
     }
 
@@ -429,14 +500,25 @@ impl Solver {
         Ok(())
     }
 
+    /// Slides and turns rigid body `body` by `glide` on top of its hinge's turn (see [`Glide`]),
+    /// moving its bone points and the floors anchored on them. Flesh follows in the next solve.
+    /// A non-finite glide, or one that turns too far, is an error and changes nothing.
+    pub fn set_glide(&mut self, body: u32, glide: Glide) -> Result<(), NetError> {
+        self.check_glide(body, &glide)?;
+        self.glides[body as usize] = glide;
+        self.apply_rigid_bodies();
+        Ok(())
+    }
+
     fn apply_rigid_bodies(&mut self) {
         for (b, body) in self.net.bodies.iter().enumerate() {
             let hinge = crate::rigid::Hinge {
                 angle_rad: self.hinge_angles[b],
                 ..body.hinge
             };
+            let glide = self.glides[b];
             for &p in &body.points {
-                let q = hinge.transform(self.net.rest_positions[p as usize]);
+                let q = hinge.transform_with(&glide, self.net.rest_positions[p as usize]);
                 self.x[p as usize] = [q.x, q.y, q.z, 0.0];
                 self.prev[p as usize] = self.x[p as usize];
             }
@@ -451,7 +533,7 @@ impl Solver {
                     angle_rad: self.hinge_angles[b],
                     ..body.hinge
                 }
-                .rotation()
+                .rotation_with(&self.glides[b])
             })
             .collect();
         for (f, rest) in self.floors.iter_mut().zip(&self.net.floors) {
