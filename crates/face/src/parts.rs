@@ -3,8 +3,8 @@
 //!
 //! The skin is the tension net's; these parts are not in the net. Eyeballs turn about their
 //! centres with the gaze AUs (61-66), the upper teeth and the cavity's dome stay on the skull,
-//! and the lower teeth, the cavity's bowl and the tongue turn with the jaw's hinge exactly as
-//! the net's jaw body does; AU 19 slides the tongue forward out of the mouth.
+//! and the lower teeth, the cavity's bowl and the tongue turn with the jaw's hinge and glide with
+//! it (AU 29, 30) exactly as the net's jaw body does; AU 19 slides the tongue forward out of the mouth.
 
 use glam::{Quat, Vec3};
 
@@ -52,11 +52,10 @@ pub struct HeadPart {
 pub struct PartPose {
     /// A point on the jaw's hinge axis, cm.
     pub jaw_pivot: Vec3,
-    /// The jaw's turn about that point.
+    /// The jaw's turn about that point: the hinge's, then its glide's (AU 30's turn about a condyle).
     pub jaw_rotation: Quat,
-    /// The jaw's slide after its turn (protrusion, sideways shift), cm. The rig's hinge has no
-    /// slide, so [`PartPose::of`] leaves it at zero; the ARKit `jawForward`, `jawLeft` and
-    /// `jawRight` shapes set it.
+    /// The jaw's slide after its turn (AU 29's protrusion, AU 30's shift), cm: the glide's
+    /// translation, as the net's jaw body has it.
     pub jaw_offset_cm: Vec3,
     /// Each eye's turn about its centre, [right, left].
     pub eye_rotation: [Quat; 2],
@@ -74,17 +73,25 @@ impl PartPose {
         tongue_out: 0.0,
     };
 
-    /// The pose of `face` now: its jaw body's hinge as the solver holds it, its gaze and its
-    /// tongue show.
+    /// The pose of `face` now: its jaw body's hinge and glide as the solver holds them, its gaze
+    /// and its tongue show.
     pub fn of(face: &Face) -> PartPose {
         let mut pose = PartPose::REST;
         if let Some(jaw) = face.rig().jaw_body {
-            let bodies = face.solver().net().bodies();
-            if let (Some(body), Some(&angle)) =
-                (bodies.get(jaw as usize), face.solver().hinge_angles().get(jaw as usize))
-            {
+            let s = face.solver();
+            let bodies = s.net().bodies();
+            if let (Some(body), Some(&angle), Some(glide)) = (
+                bodies.get(jaw as usize),
+                s.hinge_angles().get(jaw as usize),
+                s.glides().get(jaw as usize),
+            ) {
+                let hinge = tension_core::Hinge {
+                    angle_rad: angle,
+                    ..body.hinge
+                };
                 pose.jaw_pivot = body.hinge.pivot;
-                pose.jaw_rotation = Quat::from_axis_angle(body.hinge.axis.normalize_or(Vec3::X), angle);
+                pose.jaw_rotation = hinge.rotation_with(glide);
+                pose.jaw_offset_cm = glide.translation_cm;
             }
         }
         let r = face.rigid_status();

@@ -55,8 +55,11 @@ fn poses_on_the_gpu_match_the_cpu_on_the_default_head() {
     let d = max_diff(&cpu.skin_positions(), &gpu.skin_positions(), mean);
     assert!(d <= POSE_TOL, "rest: {d}");
     let mut worst = d;
-    // A smile, brows up, a frown with the nose wrinkler, the jaw dropped and stretched open (the hinge), lips pressed.
-    for aus in ["12E", "1+2", "4+9", "26", "27", "23+24", "6+12+25"] {
+    // A smile, brows up, a frown with the nose wrinkler, the jaw dropped and stretched open (the hinge), lips pressed,
+    // the jaw thrust and shifted (its glide) and the cheeks puffed (air pressure: applied forces).
+    for aus in [
+        "12E", "1+2", "4+9", "26", "27", "23+24", "6+12+25", "29E", "R30E", "26+L30E", "34E",
+    ] {
         let (a, b) = (cpu.pose(aus).unwrap(), gpu.pose(aus).unwrap());
         let (ra, rb) = (a.last().unwrap().report, b.last().unwrap().report);
         assert!(ra.converged && rb.converged, "{aus}: cpu {ra:?}, gpu {rb:?}");
@@ -70,6 +73,7 @@ fn poses_on_the_gpu_match_the_cpu_on_the_default_head() {
         // The same masking and bone-floor behaviour: the muscle status and hinge angles agree.
         assert_eq!(cpu.solver().activations(), gpu.solver().activations());
         assert_eq!(cpu.solver().hinge_angles(), gpu.solver().hinge_angles());
+        assert_eq!(cpu.solver().glides(), gpu.solver().glides());
     }
     eprintln!("largest pose difference {worst:e} mean arc lengths (tolerance {POSE_TOL:e})");
 }
@@ -80,7 +84,7 @@ fn one_sweep_on_the_gpu_matches_the_reference_on_a_posed_head() {
         return;
     }
     let mut posed = face(Backend::Parallel);
-    posed.pose("12E+26").unwrap();
+    posed.pose("12E+26+29C+L30C+34C").unwrap();
     let s = posed.solver();
     // Start both from the posed state with more force, so the sweep moves every loaded point.
     let make = |backend| {
@@ -93,7 +97,12 @@ fn one_sweep_on_the_gpu_matches_the_reference_on_a_posed_head() {
         );
         for (b, &a) in s.hinge_angles().iter().enumerate() {
             t.set_hinge_angle(b as u32, a).unwrap();
+            t.set_glide(b as u32, s.glides()[b]).unwrap();
         }
+        let forces: Vec<(u32, Vec3)> = (0..s.net().point_count() as u32)
+            .map(|p| (p, s.applied_force(p)))
+            .collect();
+        t.set_external_forces(&forces).unwrap();
         let pos: Vec<Vec3> = s.positions().iter().map(|p| Vec3::from_slice(p)).collect();
         t.set_positions(&pos).unwrap();
         let act: Vec<f32> = s.activations().iter().map(|a| (a * 1.5 + 0.1).min(1.0)).collect();

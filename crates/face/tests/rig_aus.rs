@@ -1,6 +1,6 @@
 //! Each AU moves its region the FACS way, on the generated default head and on the ICT head:
 //! measured at landmarks and regions against the neutral face. Also laterality, masking,
-//! interaction and the bone floor.
+//! interaction, the bone floor, the jaw's glide (29, 30) and the air in the cheeks (33, 34).
 
 use face::rig::{Face, MuscleLayout, RigConfig, RigInput};
 use face::{Landmarks68, generate_head};
@@ -364,6 +364,147 @@ fn check_nothing_passes_through_bone(f: Face) {
     }
 }
 
+/// The share of the skin's triangles that fold (turn by more than 90 degrees) from neutral.
+fn folded(p: &Posed) -> f32 {
+    let all = face::fidelity::Region::all(p.skin0.len());
+    face::fidelity::folded_fraction(&p.skin0, &p.skin, p.face.triangles(), &all)
+}
+
+/// The deepest any flesh point lies under its bone floor, cm (negative: under).
+fn deepest_under_bone(f: &Face) -> f32 {
+    let s = f.solver();
+    let x = s.positions();
+    s.floors()
+        .iter()
+        .enumerate()
+        .filter(|(_, fl)| fl.anchor != tension_core::NO_FLOOR)
+        .map(|(i, fl)| {
+            (Vec3::from_slice(&x[i]) - Vec3::from_slice(&x[fl.anchor as usize])).dot(Vec3::from_array(fl.normal))
+        })
+        .fold(f32::INFINITY, f32::min)
+}
+
+/// AU 29: the jaw slides forward by its protrusion and carries the chin and lower lip with it; the
+/// upper lip, on the skull, stays.
+fn check_29_jaw_thrust_moves_the_chin_and_lower_lip_forward(f: Face) {
+    let p = pose(f, "29E");
+    let thrust = face::rig::jaw::JAW_THRUST_CM * p.face.rig().scale;
+    let (chin, lower, upper) = (p.d(8), p.d(57), p.d(51));
+    eprintln!(
+        "29E: chin {chin}, lower lip {lower}, upper lip {upper} (protrusion {thrust} cm); folded {:.4} %",
+        100.0 * folded(&p)
+    );
+    // The chin's soft tissue follows its bone most of the way (the default head 96 %, the ICT
+    // head 78 %).
+    assert!(
+        chin.z > 0.7 * thrust && chin.z < 1.2 * thrust,
+        "the chin comes forward by about the protrusion: {chin} for {thrust}"
+    );
+    assert!(chin.y < 0.0, "and down the eminence: {chin}");
+    assert!(chin.x.abs() < 0.05 * thrust, "and not sideways: {chin}");
+    assert!(lower.z > 0.6 * thrust, "the lower lip comes forward: {lower}");
+    assert!(upper.z.abs() < 0.3 * thrust, "the upper lip stays: {upper}");
+    assert!(folded(&p) < 0.001, "29E folds {} of the skin", folded(&p));
+    assert!(deepest_under_bone(&p.face) > -1.0e-4, "29E: flesh under bone");
+}
+
+/// AU 30: L30 and R30 take the lower lip and chin to opposite sides by the same amount (a turn
+/// about the condyle of the side they move to, so also a little forward), and leave the upper lip
+/// and the face above.
+fn check_30_jaw_sideways_moves_the_chin_to_its_side_symmetrically(f: Face) {
+    let (l, r) = (pose(f.clone(), "L30E"), pose(f, "R30E"));
+    let side = face::rig::jaw::JAW_SIDEWAYS_CM * l.face.rig().scale;
+    let (cl, cr) = (l.d(8), r.d(8));
+    let (ll, lr) = (l.d(57), r.d(57));
+    eprintln!(
+        "L30E chin {cl} lower lip {ll}, R30E chin {cr} lower lip {lr} (excursion {side} cm at the incisors); folded {:.4} % / {:.4} %",
+        100.0 * folded(&l),
+        100.0 * folded(&r)
+    );
+    // The chin follows its bone most of the way (the default head 65 % of the incisors' travel,
+    // nearer the condyles than they are; the ICT head 62 %); the lower lip, tied to the upper one
+    // at the corners, less on the ICT head (39 %).
+    assert!(
+        cl.x > 0.5 * side && cl.x < 1.2 * side,
+        "L30 takes the chin to the subject's left: {cl}"
+    );
+    assert!(cr.x < -0.5 * side && cr.x > -1.2 * side, "R30 to the right: {cr}");
+    assert!(ll.x > 0.3 * side && lr.x < -0.3 * side, "and the lower lip: {ll}, {lr}");
+    assert!(
+        cl.z > 0.0 && cr.z > 0.0,
+        "a turn about a condyle brings the chin a little forward: {cl}, {cr}"
+    );
+    let mirrored = |d: Vec3| Vec3::new(-d.x, d.y, d.z);
+    assert!(
+        (cl - mirrored(cr)).length() < 0.1 * side,
+        "the two are mirror images: {cl} vs {cr}"
+    );
+    assert!(
+        (ll - mirrored(lr)).length() < 0.1 * side,
+        "the two are mirror images: {ll} vs {lr}"
+    );
+    for p in [&l, &r] {
+        assert!(p.d(51).length() < 0.2 * side, "the upper lip stays: {}", p.d(51));
+        assert!(p.d(30).length() < 0.05 * side, "the nose stays: {}", p.d(30));
+        assert!(folded(p) < 0.001, "30E folds {} of the skin", folded(p));
+        assert!(deepest_under_bone(&p.face) > -1.0e-4, "30E: flesh under bone");
+    }
+}
+
+/// The cheek's outward bulge on side `side` (0 right, 1 left): the displacement along the rest
+/// normal, averaged over the skin the air presses, weighted by how hard it presses there.
+fn cheek_bulge(p: &Posed, side: usize) -> f32 {
+    let mut n0 = vec![Vec3::ZERO; p.skin0.len()];
+    p.face.write_skin_normals(&p.skin0, &mut n0);
+    let (mut sum, mut weight) = (0.0, 0.0);
+    for &(i, a) in &p.face.cheek_air().sides[side] {
+        let i = i as usize;
+        sum += (p.skin[i] - p.skin0[i]).dot(n0[i]) * a.length();
+        weight += a.length();
+    }
+    assert!(weight > 0.0, "no cheek skin on side {side}");
+    sum / weight
+}
+
+/// AU 33/34: the air in the closed mouth pushes the cheeks out along their normals, far more than
+/// it moves the lips, which stay shut; one-sided puffs stay on their side.
+fn check_33_34_air_puffs_the_cheeks_out_and_the_lips_stay_shut(f: Face) {
+    let p = pose(f.clone(), "34E");
+    let (right, left) = (cheek_bulge(&p, 0), cheek_bulge(&p, 1));
+    let lips = [48, 51, 54, 57]
+        .map(|i| p.d(i).length())
+        .into_iter()
+        .fold(0.0f32, f32::max);
+    eprintln!(
+        "34E: cheek bulge right {right} cm, left {left} cm; lips move at most {lips} cm; gap {} -> {}; folded {:.4} %",
+        gap(&p.lm0),
+        gap(&p.lm),
+        100.0 * folded(&p)
+    );
+    for b in [right, left] {
+        assert!(b > 0.25 * p.scale(), "the cheeks bulge out: {b}");
+        assert!(b > 2.0 * lips, "the cheeks move more than the lips: {b} vs {lips}");
+    }
+    assert!(
+        (right - left).abs() < 0.15 * right,
+        "both cheeks alike: {right} vs {left}"
+    );
+    assert!(
+        gap(&p.lm) < gap(&p.lm0) + 0.05 * p.scale(),
+        "the lips stay shut: {} -> {}",
+        gap(&p.lm0),
+        gap(&p.lm)
+    );
+    assert!(folded(&p) < 0.001, "34E folds {} of the skin", folded(&p));
+    assert!(deepest_under_bone(&p.face) > -1.0e-4, "34E: flesh under bone");
+    let one = pose(f.clone(), "R33E");
+    let (r1, l1) = (cheek_bulge(&one, 0), cheek_bulge(&one, 1));
+    assert!(
+        r1 > 0.25 * one.scale() && l1.abs() < 0.1 * r1,
+        "R33 puffs the right cheek only: {r1} vs {l1}"
+    );
+}
+
 macro_rules! au_tests {
     ($($name:ident),* $(,)?) => {
         mod default_head {
@@ -397,6 +538,9 @@ au_tests!(
     check_masking_the_stretched_smile_saturates,
     check_interaction_2_plus_4_is_not_the_sum,
     check_nothing_passes_through_bone,
+    check_29_jaw_thrust_moves_the_chin_and_lower_lip_forward,
+    check_30_jaw_sideways_moves_the_chin_to_its_side_symmetrically,
+    check_33_34_air_puffs_the_cheeks_out_and_the_lips_stay_shut,
 );
 
 #[test]
@@ -445,4 +589,89 @@ fn head_and_eye_turns_go_where_their_names_say() {
     );
     assert!(turned("63E", false, front).y > 0.3, "63 eyes up");
     assert!(turned("61E", false, front).x > 0.3, "61 eyes left");
+}
+
+/// The jaw's glide and the air are ramped with the muscles: however many increments, the change
+/// ends where one step does (to the solver's stopping accuracy), and each increment's jaw sits
+/// between the start and the target.
+#[test]
+fn the_jaw_glide_and_the_cheek_air_end_where_one_step_does_in_any_number_of_increments() {
+    let aus = "29E+L30C+34E";
+    let mut one = default_face();
+    one.set_increments(1);
+    one.pose(aus).unwrap();
+    let mut many = default_face();
+    many.set_increments(5);
+    let jaw = many.rig().jaw_body.expect("the default head has a jaw") as usize;
+    let (m, r) = many.status_for(&facs::AuSet::parse(aus).unwrap());
+    let mut forward = Vec::new();
+    many.apply_status(&m, &r, |f, _| forward.push(f.solver().glides()[jaw].translation_cm.z))
+        .unwrap();
+    assert!(
+        forward.windows(2).all(|w| w[1] > w[0]),
+        "the jaw comes forward step by step: {forward:?}"
+    );
+    assert_eq!(one.solver().glides()[jaw], many.solver().glides()[jaw]);
+    let worst = one
+        .skin_positions()
+        .iter()
+        .zip(many.skin_positions())
+        .map(|(a, b)| (*a - b).length())
+        .fold(0.0f32, f32::max);
+    eprintln!("1 vs 5 increments: {worst} cm");
+    // The face's solver stops at a residual move of 1e-3 of the mean arc: a few hundredths of a mm
+    // per sweep, some tenths of a millimetre from the equilibrium (the ffi tests measure 0.04 cm).
+    assert!(worst < 0.03, "5 increments end {worst} cm from one step");
+}
+
+/// A rigid status that is not a number (an embedding's bug) is a typed error, and the face does
+/// not move.
+#[test]
+fn a_nan_jaw_thrust_or_cheek_puff_is_a_typed_error_and_moves_nothing() {
+    let mut f = default_face();
+    let before = f.skin_positions();
+    for bad in [
+        facs::RigidStatus {
+            jaw_thrust: f32::NAN,
+            ..Default::default()
+        },
+        facs::RigidStatus {
+            jaw_sideways: f32::NAN,
+            ..Default::default()
+        },
+        facs::RigidStatus {
+            cheek_puff: facs::PerSide {
+                left: f32::NAN,
+                right: 0.0,
+            },
+            ..Default::default()
+        },
+    ] {
+        let r = f.apply_status(&facs::MuscleStatus::new(), &bad, |_, _| {});
+        assert!(
+            matches!(
+                r,
+                Err(face::rig::RigError::Net(tension_core::NetError::NotFinite { .. }))
+            ),
+            "{bad:?}: {r:?}"
+        );
+    }
+    assert_eq!(f.skin_positions(), before);
+}
+
+/// The air presses per unit area, as every stiffness of the rig is per unit area: the same head
+/// at a quarter and at twice the default resolution puffs its cheeks as far.
+#[test]
+fn the_cheeks_puff_as_far_at_any_mesh_resolution() {
+    let layout = MuscleLayout::default_layout().expect("shipped layout");
+    let bulge = |vertices: usize| {
+        let head = generate_head(&face::HeadParams::default(), vertices).expect("head");
+        let f = Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), solver()).expect("rig");
+        let p = pose(f, "34E");
+        (cheek_bulge(&p, 0) + cheek_bulge(&p, 1)) * 0.5
+    };
+    let (coarse, fine) = (bulge(2500), bulge(10000));
+    eprintln!("34E cheek bulge: {coarse} cm at 2,500 vertices, {fine} cm at 10,000");
+    assert!(coarse > 0.25 && fine > 0.25, "{coarse}, {fine}");
+    assert!((coarse - fine).abs() < 0.15 * fine, "{coarse} vs {fine}");
 }

@@ -3,9 +3,9 @@
 //! Targets, in this order:
 //!
 //! 1. one per action unit of the catalogue that moves the face (the contraction AUs with
-//!    muscles, plus 25, 26, 27, 43 and 45) and per side where FACS scores it on one side:
-//!    `AU12_L`, `AU12_R` (subject's left and right), or `AU26` for codes scored on both sides
-//!    only. Each is the skin after posing from neutral to that AU alone at intensity E (1.0).
+//!    muscles, plus 25, 26, 27, 29, 30, 33, 34, 43 and 45) and per side where FACS scores it on
+//!    one side: `AU12_L`, `AU12_R` (subject's left and right), or `AU26` for codes scored on
+//!    both sides only. Each is the skin after posing from neutral to that AU alone at intensity E (1.0).
 //!    A bilateral AU in an animation drives both its `_L` and `_R` targets.
 //! 2. one per ARKit-52 blendshape whose action units move the skin, named by its ARKit name
 //!    (`mouthSmileLeft`, `browInnerUp`, `jawOpen`, ...), baked from the AUs the facs crate maps it
@@ -14,10 +14,12 @@
 //!    `extras.targetNames` into `morphTargetDictionary`) find them by name; animations written
 //!    here leave them at 0 and drive the AU targets.
 //!
-//! 3. the ARKit shapes the net has no muscle or hinge for, posed by kinematics (see
-//!    [`bake_targets`]): `eyeLook*` (the eyeballs turn; the skin stays), `jawForward`,
-//!    `jawLeft`, `jawRight`, `cheekPuff` and `tongueOut`; with these every one of the 52 ARKit
-//!    names moves the skin or a part (eyeballs, teeth, tongue).
+//!    `jawForward`, `jawLeft` and `jawRight` are solved like the rest: the jaw body glides (AU 29,
+//!    30) and the flesh follows; `cheekPuff` is AU 34 on both sides, the air's pressure on the
+//!    cheeks solved with the lips pressed.
+//! 3. the ARKit shapes the net has nothing for, posed by kinematics (see [`bake_targets`]):
+//!    `eyeLook*` (the eyeballs turn; the skin stays) and `tongueOut`; with these every one of the
+//!    52 ARKit names moves the skin or a part (eyeballs, teeth, tongue).
 //!
 //! Solved targets whose skin moves less than a micrometre (AUs without a muscle in the rig) are
 //! left out.
@@ -56,10 +58,12 @@ pub struct BakedTarget {
 }
 
 /// Whether an AU moves the face when posed alone: contraction codes with muscles, the lips part,
-/// jaw drop, mouth stretch, eyes closed and blink.
+/// jaw drop, mouth stretch, jaw thrust and sideways (the jaw's glide), cheek blow and puff (air
+/// pressure), eyes closed and blink.
 pub fn moves_face(au: ActionUnit) -> bool {
     let info = au.info();
-    (info.kind == AuKind::Contraction && !info.muscles.is_empty()) || matches!(info.number, 25 | 26 | 27 | 43 | 45)
+    (info.kind == AuKind::Contraction && !info.muscles.is_empty())
+        || matches!(info.number, 25 | 26 | 27 | 29 | 30 | 33 | 34 | 43 | 45)
 }
 
 /// The AU targets to bake: `(name, AU, side)`.
@@ -148,13 +152,6 @@ pub fn bake_targets(
     let scale = (neutral.landmark_positions()[36] - neutral.landmark_positions()[45]).length() / 9.6;
     let mut out = Vec::new();
     let rest = PartPose::of(neutral);
-    let jaw_open = {
-        let mut i = AuIntensities::new();
-        if let Some(au) = ActionUnit::new(27) {
-            i.set(au, Laterality::Both, 1.0);
-        }
-        by_key.get(&key(&i)).cloned()
-    };
     for (name, drive, i) in wanted {
         let (positions, parts) = by_key.get(&key(&i)).cloned().unwrap_or_else(|| (base.clone(), rest));
         let moved = positions
@@ -173,26 +170,17 @@ pub fn bake_targets(
     }
     let solved: Vec<String> = out.iter().map(|t| t.name.clone()).collect();
     out.extend(
-        kinematic_targets(neutral, &base, rest, jaw_open.as_ref())
+        kinematic_targets(&base, rest)
             .into_iter()
             .filter(|t| !solved.contains(&t.name)),
     );
     Ok(out)
 }
 
-/// Jaw protrusion at `jawForward` = 1, cm (the mandible's forward slide, about 0.7 cm).
-pub const JAW_FORWARD_CM: f32 = 0.7;
-/// Jaw shift at `jawLeft`/`jawRight` = 1, cm (lateral excursion, about 0.8 cm).
-pub const JAW_SIDEWAYS_CM: f32 = 0.8;
-/// How far the cheeks bulge at `cheekPuff` = 1, cm (scaled by the head).
-pub const CHEEK_PUFF_CM: f32 = 0.6;
-
-/// The ARKit shapes that the tension net has no muscle or hinge for, posed by kinematics:
-/// gaze (`eyeLook*`: the eyeballs turn by [`crate::parts::GAZE_DEG`]), the jaw's slides
-/// (`jawForward`, `jawLeft`, `jawRight`: the jaw-carried parts slide, and the skin follows by
-/// how much it followed the jaw's turn in the solved AU 27 pose), `cheekPuff` (the cheeks
-/// bulge along their normals) and `tongueOut` (the tongue slides out).
-fn kinematic_targets(neutral: &Face, base: &[Vec3], rest: PartPose, jaw_open: Option<&SolvedPose>) -> Vec<BakedTarget> {
+/// The ARKit shapes that the tension net has nothing for, posed by kinematics: gaze
+/// (`eyeLook*`: the eyeballs turn by [`crate::parts::GAZE_DEG`]) and `tongueOut` (the tongue
+/// slides out).
+fn kinematic_targets(base: &[Vec3], rest: PartPose) -> Vec<BakedTarget> {
     let mut out = Vec::new();
     let mut push = |b: Blendshape, positions: Vec<Vec3>, parts: PartPose| {
         out.push(BakedTarget {
@@ -217,67 +205,10 @@ fn kinematic_targets(neutral: &Face, base: &[Vec3], rest: PartPose, jaw_open: Op
         parts.eye_rotation[eye] = crate::parts::gaze(yaw, pitch, 0.0, eye);
         push(b, base.to_vec(), parts);
     }
-    // How much each skin vertex followed the jaw's turn when it opened: the solver's coupling
-    // of skin to jaw, 0 on the skull's skin, 1 on the chin.
-    let follow: Vec<f32> = match jaw_open {
-        Some((opened, pose)) => base
-            .iter()
-            .zip(opened)
-            .map(|(&p, &q)| {
-                let r = pose.on_jaw(p) - p;
-                if r.length() < 0.05 {
-                    0.0
-                } else {
-                    ((q - p).dot(r) / r.length_squared()).clamp(0.0, 1.0)
-                }
-            })
-            .collect(),
-        None => vec![0.0; base.len()],
-    };
-    let scale = neutral.rig().scale.max(1e-3);
-    for (b, slide) in [
-        (JawForward, Vec3::Z * JAW_FORWARD_CM),
-        (JawLeft, Vec3::X * JAW_SIDEWAYS_CM),
-        (JawRight, -Vec3::X * JAW_SIDEWAYS_CM),
-    ] {
-        let slide = slide * scale;
-        let mut parts = rest;
-        parts.jaw_offset_cm = slide;
-        let positions = base.iter().zip(&follow).map(|(&p, &w)| p + slide * w).collect();
-        push(b, positions, parts);
-    }
-    // The cheeks: a smooth bulge centred between the jaw line and the mouth corners, along the
-    // skin's normals, fading before the lips (the air is behind the cheeks, not the lips).
-    let lm = neutral.landmark_positions();
-    let mut normals = vec![Vec3::Z; base.len()];
-    neutral.write_skin_normals(base, &mut normals);
-    let centres = [(lm[4] + lm[48]) * 0.5, (lm[12] + lm[54]) * 0.5];
-    let radius = 0.5 * (lm[4] - lm[48]).length().max(1e-3) + 0.4 * scale;
-    let lips_radius = 0.35 * (lm[54] - lm[48]).length();
-    let mouth = (lm[48] + lm[54]) * 0.5;
-    let puffed = base
-        .iter()
-        .zip(&normals)
-        .map(|(&p, &n)| {
-            let bump: f32 = centres
-                .iter()
-                .map(|c| (-((p - *c).length() / radius).powi(2)).exp())
-                .sum();
-            let off_lips = smooth((p - mouth).length() / lips_radius.max(1e-3));
-            p + n * (CHEEK_PUFF_CM * scale * bump.min(1.0) * off_lips)
-        })
-        .collect();
-    push(CheekPuff, puffed, rest);
     let mut parts = rest;
     parts.tongue_out = 1.0;
     push(TongueOut, base.to_vec(), parts);
     out
-}
-
-/// 0 at 0, 1 from 1 on, smooth between.
-fn smooth(t: f32) -> f32 {
-    let t = t.clamp(0.0, 1.0);
-    t * t * (3.0 - 2.0 * t)
 }
 
 /// How many distinct poses [`bake_targets`] solves (for sizing a progress bar).

@@ -1,7 +1,9 @@
 //! Driving a rigged face with FACS: AU sets and timelines become muscle status (and rigid status for
-//! the jaw, lids, head and eyes), applied to the tension net in increments.
+//! the jaw, lids, head and eyes, and the air in the cheeks), applied to the tension net in increments.
 
+use super::air::{CHEEK_PRESSURE, CheekAir};
 use super::build::{RigConfig, RigMap, build_net};
+use super::jaw::JawGlide;
 use super::layout::MuscleLayout;
 use super::{RigError, RigInput};
 use crate::{Landmarks68, compute_normals};
@@ -36,6 +38,8 @@ pub struct Face {
     muscles: MuscleStatus,
     rigid: RigidStatus,
     increments: u32,
+    jaw_glide: Option<JawGlide>,
+    air: CheekAir,
 }
 
 impl Face {
@@ -49,6 +53,23 @@ impl Face {
         let (net, map) = build_net(&input, layout, config)?;
         let mut solver = Solver::new(net, solver);
         solver.solve()?;
+        let pos = &input.mesh.positions;
+        let lm = input
+            .landmarks
+            .positions(pos)
+            .ok_or_else(|| RigError::Mesh("landmarks outside the mesh".into()))?;
+        let jaw_glide = map
+            .jaw_body
+            .and_then(|jaw| solver.net().bodies().get(jaw as usize))
+            .map(|body| JawGlide {
+                condyles: input
+                    .jaw_hinge
+                    .unwrap_or_else(|| super::estimate::estimate_jaw_hinge(&lm)),
+                pivot: body.hinge.pivot,
+                incisors: (lm[62] + lm[66]) * 0.5,
+                scale: map.scale,
+            });
+        let air = CheekAir::new(input.mesh, &lm, map.scale);
         Ok(Face {
             solver,
             map,
@@ -60,6 +81,8 @@ impl Face {
             muscles: MuscleStatus::new(),
             rigid: RigidStatus::default(),
             increments: 4,
+            jaw_glide,
+            air,
         })
     }
 
@@ -112,6 +135,14 @@ impl Face {
     /// The landmarks (vertex ids).
     pub fn landmarks(&self) -> &Landmarks68 {
         &self.landmarks
+    }
+    /// Where the jaw glides from (AU 29, 30), if the rig has a jaw.
+    pub fn jaw_glide(&self) -> Option<&JawGlide> {
+        self.jaw_glide.as_ref()
+    }
+    /// The cheek skin the air in the mouth presses (AU 33, 34).
+    pub fn cheek_air(&self) -> &CheekAir {
+        &self.air
     }
 
     /// Skin positions now, in the mesh's vertex order, cm.
@@ -196,7 +227,14 @@ impl Face {
             change
                 .hinge_angles
                 .push((jaw, r.jaw_open.clamp(0.0, 1.0) * self.map.jaw_max_rad));
+            if let Some(g) = &self.jaw_glide {
+                let glide = g.glide(r.jaw_thrust.clamp(0.0, 1.0), r.jaw_sideways.clamp(-1.0, 1.0));
+                change.glides.push((jaw, glide));
+            }
         }
+        // Air in the closed mouth presses the cheeks out (a NaN status is caught by the change's check).
+        let puff = [Side::Right, Side::Left].map(|s| r.cheek_puff.get(s).clamp(0.0, 1.0) * CHEEK_PRESSURE);
+        change.forces = self.air.forces(puff);
         for (e, side) in [(0usize, Side::Right), (1, Side::Left)] {
             let close = r.eyelid_closure.get(side).clamp(0.0, 1.0);
             let [up_cm, lo_cm] = self.map.lid_travel_cm[e];
@@ -270,26 +308,10 @@ impl Face {
     ) -> Result<StatusSteps, RigError> {
         let change = self.change_to(muscles, rigid);
         // Validate the whole change before anything moves.
-        drop(tension_core::Increments::new(
-            &mut self.solver,
-            &change,
-            1,
-            IncrementPolicy::Converge,
-        )?);
-        let start_act = change
-            .activations
-            .iter()
-            .map(|&(m, _)| self.solver.activations()[m as usize])
-            .collect();
-        let start_hinge = change
-            .hinge_angles
-            .iter()
-            .map(|&(b, _)| self.solver.hinge_angles()[b as usize])
-            .collect();
+        let start = change.now(&self.solver)?;
         Ok(StatusSteps {
             change,
-            start_act,
-            start_hinge,
+            start,
             start_muscles: self.muscles.clone(),
             start_rigid: self.rigid,
             muscles: muscles.clone(),
@@ -300,32 +322,16 @@ impl Face {
     }
 
     /// Takes the next increment of `steps` (from [`Face::begin_status`] or
-    /// [`Face::begin_timeline_frame`] on this face): the net's activations and hinge angles move
-    /// `k / n` of the way from where they were when the change began, the solver relaxes
+    /// [`Face::begin_timeline_frame`] on this face): the net's activations, hinge angles, glides and
+    /// forces move `k / n` of the way from where they were when the change began, the solver relaxes
     /// (warm-started), and the face's status becomes that of the increment. `None` once every
     /// increment is taken.
     pub fn step_status(&mut self, steps: &mut StatusSteps) -> Result<Option<Increment>, RigError> {
         while steps.done < steps.n {
             steps.done += 1;
             let (k, n) = (steps.done, steps.n);
-            let t = k as f32 / n as f32;
-            let lerp = |a: f32, b: f32| if k == n { b } else { a + (b - a) * t };
-            let step = StatusChange {
-                activations: steps
-                    .change
-                    .activations
-                    .iter()
-                    .zip(&steps.start_act)
-                    .map(|(&(m, a1), &a0)| (m, lerp(a0, a1)))
-                    .collect(),
-                hinge_angles: steps
-                    .change
-                    .hinge_angles
-                    .iter()
-                    .zip(&steps.start_hinge)
-                    .map(|(&(b, a1), &a0)| (b, lerp(a0, a1)))
-                    .collect(),
-            };
+            let t = if k == n { 1.0 } else { k as f32 / n as f32 };
+            let step = steps.change.lerp_from(&steps.start, t);
             let mut one = tension_core::Increments::new(&mut self.solver, &step, 1, IncrementPolicy::Converge)?;
             let report = match one.next() {
                 Some(r) => r?.report,
@@ -399,8 +405,7 @@ impl Face {
 #[derive(Debug, Clone)]
 pub struct StatusSteps {
     change: StatusChange,
-    start_act: Vec<f32>,
-    start_hinge: Vec<f32>,
+    start: StatusChange,
     start_muscles: MuscleStatus,
     start_rigid: RigidStatus,
     muscles: MuscleStatus,
@@ -436,6 +441,8 @@ fn lerp_rigid(a: &RigidStatus, b: &RigidStatus, t: f32) -> RigidStatus {
     let mut out = *b;
     let l = |x: f32, y: f32| x + (y - x) * t;
     out.jaw_open = l(a.jaw_open, b.jaw_open);
+    out.jaw_thrust = l(a.jaw_thrust, b.jaw_thrust);
+    out.jaw_sideways = l(a.jaw_sideways, b.jaw_sideways);
     out.lips_part = l(a.lips_part, b.lips_part);
     out.head_yaw = l(a.head_yaw, b.head_yaw);
     out.head_pitch = l(a.head_pitch, b.head_pitch);
@@ -445,6 +452,8 @@ fn lerp_rigid(a: &RigidStatus, b: &RigidStatus, t: f32) -> RigidStatus {
     for side in [Side::Left, Side::Right] {
         out.eyelid_closure
             .set(side, l(a.eyelid_closure.get(side), b.eyelid_closure.get(side)));
+        out.cheek_puff
+            .set(side, l(a.cheek_puff.get(side), b.cheek_puff.get(side)));
     }
     out
 }

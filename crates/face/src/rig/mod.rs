@@ -1,10 +1,12 @@
 //! The rig: a head (mesh and 68 landmarks) turned into a tension net with muscles, and a [`Face`]
 //! that FACS drives: AU notation or a timeline, through the facs tables, to muscle status, to skin.
 
+pub mod air;
 pub mod build;
 pub mod check;
 pub mod drive;
 pub mod estimate;
+pub mod jaw;
 pub mod layout;
 
 pub use build::{RigConfig, RigMap, build_net};
