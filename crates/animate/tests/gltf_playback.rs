@@ -539,8 +539,9 @@ fn the_authoring_glb_has_per_au_targets_and_all_52_arkit_names_each_moving_somet
     );
     assert!(out.status.success(), "{}", text(&out));
     let g = Gltf::open(&dir.join("arkit.glb"));
-    // The largest delta (cm) of every (mesh, target name).
+    // The largest delta (cm) of every (mesh, target name), and the deltas themselves (m).
     let mut moves: Vec<(String, String, f32)> = Vec::new();
+    let mut deltas: std::collections::BTreeMap<(String, String), Vec<Vec3>> = Default::default();
     for node in g.doc.nodes() {
         let Some(mesh) = node.mesh() else { continue };
         let Some(extras) = mesh.extras() else { continue };
@@ -554,11 +555,11 @@ fn the_authoring_glb_has_per_au_targets_and_all_52_arkit_names_each_moving_somet
         let prim = mesh.primitives().next().unwrap();
         let reader = prim.reader(|b| Some(&g.buffers[b.index()]));
         for (name, (pos, _, _)) in names.iter().zip(reader.read_morph_targets()) {
-            let largest = pos
-                .unwrap()
-                .map(|d| Vec3::from(d).length() * 100.0)
-                .fold(0.0f32, f32::max);
-            moves.push((node.name().unwrap_or("").to_string(), name.clone(), largest));
+            let d: Vec<Vec3> = pos.unwrap().map(Vec3::from).collect();
+            let largest = d.iter().map(|d| d.length() * 100.0).fold(0.0f32, f32::max);
+            let node = node.name().unwrap_or("").to_string();
+            moves.push((node.clone(), name.clone(), largest));
+            deltas.insert((node, name.clone()), d);
         }
     }
     for b in facs::Blendshape::ALL {
@@ -581,6 +582,35 @@ fn the_authoring_glb_has_per_au_targets_and_all_52_arkit_names_each_moving_somet
     assert!(on("teeth_lower", "jawForward") && on("head", "jawForward"));
     assert!(on("teeth_lower", "jawOpen") && !on("teeth_upper", "jawOpen"));
     assert!(on("head", "cheekPuff"));
+    // The jaw's and the cheeks' shapes are solves, not stand-ins: jawForward is the AU 29 pose
+    // (its target the same as AU29's), jawLeft and jawRight carry the lower teeth to opposite
+    // sides alike, and the air in cheekPuff moves the skin, not the teeth.
+    let delta = |mesh: &str, name: &str| deltas[&(mesh.to_string(), name.to_string())].clone();
+    let worst = delta("head", "jawForward")
+        .iter()
+        .zip(delta("head", "AU29"))
+        .map(|(a, b)| (*a - b).length())
+        .fold(0.0f32, f32::max);
+    assert!(worst < 1.0e-7, "jawForward is AU 29's solve: {worst} m apart");
+    let mean = |d: Vec<Vec3>| d.iter().sum::<Vec3>() / d.len().max(1) as f32;
+    let (left, right) = (
+        mean(delta("teeth_lower", "jawLeft")),
+        mean(delta("teeth_lower", "jawRight")),
+    );
+    assert!(
+        left.x > 0.004 && right.x < -0.004,
+        "the lower teeth go left and right: {left} {right} m"
+    );
+    assert!(
+        (left.x + right.x).abs() < 1.0e-4 && (left.z - right.z).abs() < 1.0e-4,
+        "{left} vs {right}"
+    );
+    let chin_forward = delta("head", "jawForward").iter().map(|d| d.z).fold(0.0f32, f32::max);
+    assert!(
+        chin_forward > 0.005,
+        "jawForward brings the skin forward: {chin_forward} m"
+    );
+    assert!(!on("teeth_lower", "cheekPuff") && !on("teeth_upper", "cheekPuff"));
     // And the per-AU targets of authoring.
     assert!(on("head", "AU12_L") && on("head", "AU12_R") && on("teeth_lower", "AU27"));
     validate_clean(&[dir.join("arkit.glb")]);
