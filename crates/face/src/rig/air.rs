@@ -15,7 +15,8 @@ use crate::Mesh;
 
 /// Air pressure on the cheeks at full puff (AU 34E, `cheek_puff` = 1), in the net's force units
 /// per cm^2: on the default head it bulges the middle of the cheek by about 0.8 cm (0.56 cm on
-/// average over the pressed skin), about as far as a puffed cheek stands out [M].
+/// average over the pressed skin), about as far as a puffed cheek stands out (an estimate,
+/// anatomy.md's \[M\]: no source gives it).
 pub const CHEEK_PRESSURE: f32 = 12.0;
 
 /// Within this distance of the line of the lips (corner to corner), cm at the reference scale,

@@ -14,7 +14,8 @@ use tension_core::Glide;
 use crate::JawHinge;
 
 /// Forward slide of the mandible at AU 29E (ARKit `jawForward` = 1), cm at the reference scale:
-/// maximal protrusion puts the lower incisors some 0.5-1 cm in front of the upper ones [M].
+/// maximal protrusion puts the lower incisors some 0.5-1 cm in front of the upper ones (an
+/// estimate, anatomy.md's \[M\]: its section 4 gives the condyles' travel in opening, not this).
 pub const JAW_THRUST_CM: f32 = 0.7;
 
 /// Drop per unit of forward slide in a thrust: the condyles ride down the articular eminence,
@@ -22,7 +23,8 @@ pub const JAW_THRUST_CM: f32 = 0.7;
 pub const JAW_THRUST_DROP: f32 = 7.0 / 21.0;
 
 /// Lateral travel of the lower incisors at AU 30E (ARKit `jawLeft` / `jawRight` = 1), cm at the
-/// reference scale: a lateral excursion of about 1 cm at the incisors [M].
+/// reference scale: a lateral excursion of about 1 cm at the incisors (an estimate, anatomy.md's
+/// \[M\]).
 pub const JAW_SIDEWAYS_CM: f32 = 0.8;
 
 /// Where a face's jaw glides from: its condyles, the jaw body's hinge pivot and the incisors.
