@@ -58,6 +58,12 @@ pub struct RigConfig {
     /// nine muscles knot together under the corner, moves as one compact mass, so the skin over it
     /// resists displacement that varies across it more than the open skin does.
     pub commissure_shape: f32,
+    /// Radius of the modiolus, cm at the reference scale: the fibromuscular knot about 1 cm lateral
+    /// to each mouth corner and up to 1 cm deep (shared/reference/anatomy.md, section 2), where the
+    /// corner's muscles meet. Skin within this distance of its centre moves with it as one mass: it
+    /// has the commissure's shape stiffness, so the pulls that converge on it (12, 13, 15, 20) do not
+    /// crumple the skin over it.
+    pub modiolus_reach_cm: f32,
     /// The share of its depth that the tissue under the skin keeps however hard it is squeezed: the
     /// floor a skin point cannot pass lies this far above the bone.
     pub tissue_min_thickness: f32,
@@ -80,6 +86,7 @@ impl Default for RigConfig {
             commissure_limit_stretch: 4.0,
             commissure_reach_cm: 0.6,
             commissure_shape: 4.0,
+            modiolus_reach_cm: 1.5,
             tissue_min_thickness: 0.8,
         }
     }
@@ -105,6 +112,7 @@ impl RigConfig {
         "commissure_limit",
         "commissure_reach",
         "commissure_shape",
+        "modiolus_reach",
         "tissue_min_thickness",
         "skin_shape",
         "lid_shape",
@@ -134,6 +142,7 @@ impl RigConfig {
             "commissure_limit" if value > 1.0 => self.commissure_limit_stretch = value,
             "commissure_reach" => self.commissure_reach_cm = value,
             "commissure_shape" => self.commissure_shape = value,
+            "modiolus_reach" => self.modiolus_reach_cm = value,
             "tissue_min_thickness" if value < 1.0 => self.tissue_min_thickness = value,
             "skin_shape" => self.skin.shape = value,
             "lid_shape" => self.lid_skin.shape = value,
@@ -179,6 +188,9 @@ pub struct RigMap {
     pub muscles: BTreeMap<(Muscle, Side), u32>,
     /// The jaw's rigid body.
     pub jaw_body: Option<u32>,
+    /// Bodies of the bone points that hang from the mandible's border (the skin under the jaw line):
+    /// each turns with the jaw, by the jaw's angle, so that it moves as its anchor on the border does.
+    pub jaw_followers: Vec<u32>,
     /// The lid margins: every margin vertex turns on its own hinge about its eyeball's centre, so
     /// each closes by the angle that meets the opposite margin (the head's own eye contour).
     pub lid_margins: Vec<LidMargin>,
@@ -388,6 +400,18 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
                 .any(|&(outer, inner)| distance_to_segment(*p, lm[outer], lm[inner]) < corner_reach)
         })
         .collect();
+    // The modioli: a sphere round each knot's centre, ~1 cm lateral to the outer corner and 0.75 cm
+    // deep, so the skin over it is a disc of about 1 cm radius.
+    let modiolus_reach = cfg.modiolus_reach_cm * scale;
+    let modiolus_centres = [
+        lm[48] + Vec3::new(-MODIOLUS_LATERAL_CM, MODIOLUS_ABOVE_CM, -MODIOLUS_DEPTH_CM) * scale,
+        lm[54] + Vec3::new(MODIOLUS_LATERAL_CM, MODIOLUS_ABOVE_CM, -MODIOLUS_DEPTH_CM) * scale,
+    ];
+    let modiolus: Vec<bool> = pos
+        .iter()
+        .map(|p| modiolus_centres.iter().any(|c| (*p - *c).length() < modiolus_reach))
+        .collect();
+    let modiolus_law = b.add_law(cfg.skin.with_shape(cfg.commissure_shape))?;
     // Vertex areas (a third of each triangle), the measure every per-area stiffness is taken over.
     let mut area = vec![0.0f32; n];
     for t in &mesh.triangles {
@@ -423,6 +447,8 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             lid_law
         } else if corner {
             corner_law
+        } else if modiolus[a as usize] && modiolus[c as usize] {
+            modiolus_law
         } else {
             skin_law
         };
@@ -453,6 +479,18 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         cfg.lid_reach_cm.map(|r| r * scale),
     );
     let mut attach: Vec<Vec<(usize, f32, u32)>> = vec![Vec::new(); n];
+    // The jaw's share of the skin under the jaw line hangs from the mandible's border: its bone points
+    // move as their anchor on the border does (`estimate::jaw_border_anchor`).
+    let border_anchor: Vec<Option<Vec3>> = (0..n)
+        .map(|i| {
+            if jaw_w[i] > ATTACH_MIN {
+                estimate::jaw_border_anchor(&lm, pos[i])
+            } else {
+                None
+            }
+        })
+        .collect();
+    let mut jaw_followers: Vec<(u32, Vec3)> = Vec::new();
     let mut body_points: Vec<Vec<u32>> = vec![Vec::new(); FIRST_MARGIN + margins.len()];
     for i in 0..n {
         if kinematic[i] {
@@ -474,7 +512,11 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             } else {
                 b.add_point(pos[i] - nrm[i] * depth[i], PointKind::Bone)?
             };
-            if slot != SKULL {
+            if slot == JAW
+                && let Some(a) = border_anchor[i]
+            {
+                jaw_followers.push((point, a));
+            } else if slot != SKULL {
                 body_points[slot].push(point);
             }
             attach[i].push((slot, w / total, point));
@@ -532,7 +574,11 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
                 pos[i] - nrm_i * depth[i] * (1.0 - cfg.tissue_min_thickness),
                 PointKind::Bone,
             )?;
-            if slot != SKULL {
+            if slot == JAW
+                && let Some(a) = border_anchor[i]
+            {
+                jaw_followers.push((floor, a));
+            } else if slot != SKULL {
                 body_points[slot].push(floor);
             }
             b.set_floor(i as u32, floor, nrm_i)?;
@@ -650,6 +696,26 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         )?)
     };
 
+    // Each bone point that hangs from the border turns on a hinge of its own, the jaw's axis through
+    // the jaw's pivot shifted by the point's offset from its anchor: at every angle it moves exactly
+    // as its anchor on the border does.
+    let mut jaw_follower_bodies = Vec::with_capacity(jaw_followers.len());
+    if jaw_body.is_some() {
+        let pivot = hinge.centre() - Vec3::Y * (JAW_ROTATION_DROP_CM * scale);
+        for (k, &(point, anchor)) in jaw_followers.iter().enumerate() {
+            let rest = b.position(point).unwrap_or(anchor);
+            jaw_follower_bodies.push(b.add_rigid_body(
+                &format!("jaw_border.{k}"),
+                Hinge {
+                    pivot: pivot + (rest - anchor),
+                    axis: hinge.axis(),
+                    angle_rad: 0.0,
+                },
+                vec![point],
+            )?);
+        }
+    }
+
     let mut lid_travel_cm = [[0.0f32; 2]; 2];
     for m in &margins {
         let t = &mut lid_travel_cm[m.eye][m.lower as usize];
@@ -690,6 +756,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             bone_start,
             muscles,
             jaw_body,
+            jaw_followers: jaw_follower_bodies,
             lid_margins,
             lid_travel_cm,
             scale,
@@ -907,7 +974,7 @@ fn build_entry(
 }
 
 /// How far below the condyles the mandible's full-opening centre of rotation lies, cm (adult mean).
-const JAW_ROTATION_DROP_CM: f32 = 3.24;
+const JAW_ROTATION_DROP_CM: f32 = 3.98;
 
 /// Radius over which the rig smooths the skin's normals, cm at the reference scale.
 const NORMAL_SMOOTHING_CM: f32 = 0.8;
@@ -966,6 +1033,11 @@ const ATTACH_MIN: f32 = 0.02;
 /// and the skin, bending, lid and two commissure laws a rig has 18, two more than the 16 the AVX-512
 /// sweep keeps in registers: it takes the gathering loop (same result, slower per sweep).
 const TISSUE_BINS: usize = 8;
+/// Where the modiolus lies from the outer mouth corner (L48 / L54), cm at the reference scale:
+/// lateral, above and deep (shared/reference/anatomy.md: L48 + (-1.0, +0.1, -0.5...-1.0)).
+const MODIOLUS_LATERAL_CM: f32 = 1.0;
+const MODIOLUS_ABOVE_CM: f32 = 0.1;
+const MODIOLUS_DEPTH_CM: f32 = 0.75;
 const HEAD_BINS: usize = 4;
 
 /// Share of the eye's width (corner to corner) over which a lid margin's closing fades out

@@ -193,9 +193,11 @@ impl Face {
             change.activations.push((id, m.get(muscle, side).clamp(0.0, 1.0)));
         }
         if let Some(jaw) = self.map.jaw_body {
+            let angle = r.jaw_open.clamp(0.0, 1.0) * self.map.jaw_max_rad;
+            change.hinge_angles.push((jaw, angle));
             change
                 .hinge_angles
-                .push((jaw, r.jaw_open.clamp(0.0, 1.0) * self.map.jaw_max_rad));
+                .extend(self.map.jaw_followers.iter().map(|&body| (body, angle)));
         }
         for (e, side) in [(0usize, Side::Right), (1, Side::Left)] {
             let close = r.eyelid_closure.get(side).clamp(0.0, 1.0);

@@ -93,6 +93,29 @@ fn jaw_line_y(lm: &[Vec3; 68], x: f32) -> f32 {
     pts[16].y
 }
 
+/// Where the skin under the jaw line hangs from the mandible: for a point below the jaw line (more
+/// than the weights' 0.2 cm margin, scaled), the nearest point of the lower jaw contour (landmarks
+/// 2-14, the mandible's border in 3D); `None` above it.
+///
+/// The submental and upper-neck skin is not on the bone: it hangs from the border through the
+/// platysma and the investing fascia, so as the jaw opens it follows the border's motion (down and
+/// back with the chin), not the motion that a point of the rigid mandible at its own place would
+/// have (below the centre of rotation that is backwards, into the throat).
+pub fn jaw_border_anchor(lm: &[Vec3; 68], p: Vec3) -> Option<Vec3> {
+    let s = head_scale(lm);
+    if p.y >= jaw_line_y(lm, p.x) - 0.2 * s {
+        return None;
+    }
+    (2..14)
+        .map(|i| {
+            let (a, b) = (lm[i], lm[i + 1]);
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.length_squared().max(1.0e-12)).clamp(0.0, 1.0);
+            a + ab * t
+        })
+        .min_by(|a, b| (*a - p).length_squared().total_cmp(&(*b - p).length_squared()))
+}
+
 /// How much each vertex follows the jaw: 1 on the chin and lower lip, 0 above the mouth and on the neck.
 ///
 /// Where the mesh has a mouth opening, the weight near it follows the skin's own distance to the
