@@ -686,8 +686,8 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         Some(b.add_rigid_body(
             "jaw",
             Hinge {
-                // The mandible opens about a centre 3.24 cm below the condyles (anatomy.md section 4,
-                // Mehl 2025): rotation plus the condyles' slide down the eminence, as one turn.
+                // The mandible opens about a centre below the condyles (anatomy.md section 4, Mehl
+                // 2025): rotation plus the condyles' slide down the eminence, as one turn.
                 pivot: hinge.centre() - Vec3::Y * (JAW_ROTATION_DROP_CM * scale),
                 axis: hinge.axis(),
                 angle_rad: 0.0,
@@ -973,7 +973,9 @@ fn build_entry(
     Ok((fibers, head_k))
 }
 
-/// How far below the condyles the mandible's full-opening centre of rotation lies, cm (adult mean).
+/// How far below the condyles the mandible's full-opening centre of rotation lies, cm: Mehl's 32.4
+/// +- 7.4 mm (anatomy.md section 4) at mean + 1 sd, fitted on ICT-FaceKit's jawOpen (the chin's path:
+/// at the mean, 3.24 cm, it went 20 % too far back, so the skin under the chin bunched into folds).
 const JAW_ROTATION_DROP_CM: f32 = 3.98;
 
 /// Radius over which the rig smooths the skin's normals, cm at the reference scale.
