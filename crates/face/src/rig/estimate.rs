@@ -94,8 +94,9 @@ fn jaw_line_y(lm: &[Vec3; 68], x: f32) -> f32 {
 }
 
 /// Where the skin under the jaw line hangs from the mandible: for a point below the jaw line (more
-/// than the weights' 0.2 cm margin, scaled), the nearest point of the lower jaw contour (landmarks
-/// 2-14, the mandible's border in 3D); `None` above it.
+/// than the weights' 0.2 cm margin, scaled), the point it follows, between its own place (at the
+/// line) and the nearest point of the lower jaw contour (landmarks 2-14, the mandible's border in 3D),
+/// reached [`BORDER_BLEND_CM`] below the line; `None` above it.
 ///
 /// The submental and upper-neck skin is not on the bone: it hangs from the border through the
 /// platysma and the investing fascia, so as the jaw opens it follows the border's motion (down and
@@ -103,18 +104,24 @@ fn jaw_line_y(lm: &[Vec3; 68], x: f32) -> f32 {
 /// have (below the centre of rotation that is backwards, into the throat).
 pub fn jaw_border_anchor(lm: &[Vec3; 68], p: Vec3) -> Option<Vec3> {
     let s = head_scale(lm);
-    if p.y >= jaw_line_y(lm, p.x) - 0.2 * s {
+    let below = jaw_line_y(lm, p.x) - 0.2 * s - p.y;
+    if below <= 0.0 {
         return None;
     }
-    (2..14)
+    let border = (2..14)
         .map(|i| {
             let (a, b) = (lm[i], lm[i + 1]);
             let ab = b - a;
             let t = ((p - a).dot(ab) / ab.length_squared().max(1.0e-12)).clamp(0.0, 1.0);
             a + ab * t
         })
-        .min_by(|a, b| (*a - p).length_squared().total_cmp(&(*b - p).length_squared()))
+        .min_by(|a, b| (*a - p).length_squared().total_cmp(&(*b - p).length_squared()))?;
+    Some(p + (border - p) * smoothstep(0.0, BORDER_BLEND_CM * s, below))
 }
+
+/// How far below the jaw line the skin's motion has turned from the mandible's own (at its place)
+/// to that of the border it hangs from, cm at the reference scale.
+const BORDER_BLEND_CM: f32 = 1.5;
 
 /// How much each vertex follows the jaw: 1 on the chin and lower lip, 0 above the mouth and on the neck.
 ///
@@ -158,7 +165,7 @@ fn jaw_weights_with_mouth(
                     let eps = 0.4 * s;
                     let t = (du + eps) / (du + dl + 2.0 * eps);
                     let near = 1.0 - smoothstep(1.0 * s, 2.5 * s, du.min(dl));
-                    below_mouth = near * smoothstep(0.3, 0.7, t) + (1.0 - near) * below_mouth;
+                    below_mouth = near * smoothstep(0.15, 0.85, t) + (1.0 - near) * below_mouth;
                 }
             }
             // The jaw line itself is on the mandible's border; the skin under it is bound to the
