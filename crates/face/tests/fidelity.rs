@@ -252,17 +252,17 @@ fn ict_head_every_au_and_combination_folds_smoothly_without_tearing() {
 }
 
 /// The default head at 7,000 vertices (the fidelity tool's default), every AU at E and every
-/// combination: folds at most 0.2 % (worst measured 0.12 %), no arc at its limit, no skin under bone,
-/// 43 and 45 close both eyes. Roughness is held at 0.15 here, not issue 9's 0.1: the small, local units
-/// (5, 7, 17, 38, 39: 0.12-0.14) move a few rows of a grid that is coarser round the lids, the chin
-/// and the nose than the ICT scan's mesh; the rest are at most 0.1.
+/// combination: folds at most 0.2 % (worst measured 0.09 %), no arc at its limit, no skin under bone,
+/// 43 and 45 close both eyes, roughness at most 0.1 (worst measured 0.085) but for the two nasalis
+/// units, held at 0.15 here: 38 and 39 (0.13, 0.14) move a patch of the nose about 1 cm across, a few
+/// rows of the generated grid, so the Laplacian of so local a field is large beside its norm.
 #[test]
 fn default_head_every_au_and_combination_folds_smoothly_without_tearing() {
     let m = default_measurer_at(7000);
     let mut sets = single_aus(&default_face_at(2000));
     assert!(sets.len() >= 30, "the default face shows {} AUs", sets.len());
     sets.extend(COMBINATIONS.iter().map(|s| s.to_string()));
-    let local = ["5E", "7E", "17E", "38E", "39E"];
+    let local = ["38E", "39E"];
     let mut failures = Vec::new();
     for aus in &sets {
         let set = AuSet::parse(aus).expect("notation");

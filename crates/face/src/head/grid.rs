@@ -9,6 +9,9 @@ use glam::Vec3;
 use super::base::BaseShape;
 use super::layout::Layout;
 
+/// Row density of the chin's underside relative to the neck's (the face band's is 4).
+const BOTTOM_DENSITY: f32 = 4.0;
+
 /// How one grid row places its vertices.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Row {
@@ -176,8 +179,23 @@ impl Grid {
             }
             0.5 * length
         };
+        // The rays next to the band (the chin's underside, where the mentalis and the opening jaw
+        // move the skin) get rows as dense as the band's; the neck below them keeps its spacing.
+        let bottom_density = |t: f32| {
+            let u = ((t - 0.5) / 0.3).clamp(0.0, 1.0);
+            1.0 + (BOTTOM_DENSITY - 1.0) * u * u * (3.0 - 2.0 * u)
+        };
         let sample = |f: &dyn Fn(f32) -> Row| (0..=24).map(|k| f(k as f32 / 24.0)).collect::<Vec<_>>();
-        let bottom_len = meridian(&sample(&Row::Bottom));
+        // The bottom's length as its rows see it: each stretch weighted by its row density.
+        let bottom_len = {
+            let rows = sample(&Row::Bottom);
+            let mut weighted = 0.0;
+            for k in 0..rows.len() - 1 {
+                let t = (k as f32 + 0.5) / (rows.len() - 1) as f32;
+                weighted += meridian(&rows[k..k + 2]) * bottom_density(t);
+            }
+            weighted
+        };
         let band_len = l.band_high - l.band_low;
         let top_len = meridian(&sample(&|t| Row::Top(t * FRAC_PI_2)));
         let band_density = 4.0;
@@ -202,8 +220,9 @@ impl Grid {
             let phi = Self::phi_at(base, l, theta);
             let mut last = Self::place(base, l, Row::Bottom(0.0), theta, phi);
             for (k, length) in arc.iter_mut().enumerate().skip(1) {
-                let p = Self::place(base, l, Row::Bottom(k as f32 / samples as f32), theta, phi);
-                *length += (p - last).length();
+                let t = k as f32 / samples as f32;
+                let p = Self::place(base, l, Row::Bottom(t), theta, phi);
+                *length += (p - last).length() * bottom_density(t - 0.5 / samples as f32);
                 last = p;
             }
         }

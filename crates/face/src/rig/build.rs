@@ -23,8 +23,10 @@ pub struct RigConfig {
     pub skin: SpringLaw,
     /// Bending arcs across each interior edge (between the two opposite vertices).
     pub bending: SpringLaw,
-    /// Eyelid skin: soft and extensible, since the open lid's skin is folded in the crease; with the
-    /// skin's resting tension.
+    /// Eyelid skin: soft and extensible, since the open lid's skin is folded in the crease. Its shape
+    /// stiffness is eight times the open skin's: the lid moves as one piece over its tarsal plate (the
+    /// dense plate that keeps the margin's curve), so its displacement varies little across it (at
+    /// 1.5 the default head's small lid units, 5 and 7, were rougher than the scan shapes, 0.13-0.14).
     pub lid_skin: SpringLaw,
     /// Arcs joining a muscle point to its heads; `stiffness` is per cm^2 of insertion at full weight.
     pub muscle_head: SpringLaw,
@@ -74,7 +76,7 @@ impl Default for RigConfig {
         Self {
             skin: SpringLaw::new(0.5, 1.6, 0.35).with_shape(1.0),
             bending: SpringLaw::new(0.3, 1.6, 1.0),
-            lid_skin: SpringLaw::new(0.25, 2.5, 0.1).with_shape(1.5),
+            lid_skin: SpringLaw::new(0.25, 2.5, 0.1).with_shape(8.0),
             muscle_head: SpringLaw::new(30.0, 1.5, 0.3),
             tissue_shear: 0.5,
             tissue_normal: 6.0,
