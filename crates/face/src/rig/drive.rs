@@ -224,12 +224,20 @@ impl Face {
             change.activations.push((id, m.get(muscle, side).clamp(0.0, 1.0)));
         }
         if let Some(jaw) = self.map.jaw_body {
+            let angle = r.jaw_open.clamp(0.0, 1.0) * self.map.jaw_max_rad;
+            change.hinge_angles.push((jaw, angle));
             change
                 .hinge_angles
-                .push((jaw, r.jaw_open.clamp(0.0, 1.0) * self.map.jaw_max_rad));
+                .extend(self.map.jaw_followers.iter().map(|&body| (body, angle)));
             if let Some(g) = &self.jaw_glide {
+                // The bone under the jaw line glides as its anchor on the border does: each
+                // follower's hinge is the jaw's shifted by its offset from the anchor, so the same
+                // glide (a turn about its own pivot, and the slide) moves it exactly with the anchor.
                 let glide = g.glide(r.jaw_thrust.clamp(0.0, 1.0), r.jaw_sideways.clamp(-1.0, 1.0));
                 change.glides.push((jaw, glide));
+                change
+                    .glides
+                    .extend(self.map.jaw_followers.iter().map(|&body| (body, glide)));
             }
         }
         // Air in the closed mouth presses the cheeks out (a NaN status is caught by the change's check).
