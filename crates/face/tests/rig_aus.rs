@@ -406,6 +406,23 @@ fn check_29_jaw_thrust_moves_the_chin_and_lower_lip_forward(f: Face) {
     assert!(upper.z.abs() < 0.3 * thrust, "the upper lip stays: {upper}");
     assert!(folded(&p) < 0.001, "29E folds {} of the skin", folded(&p));
     assert!(deepest_under_bone(&p.face) > -1.0e-4, "29E: flesh under bone");
+    // A thrust is a pure slide: every bone point of the jaw, and of the bone under the jaw line
+    // that follows it, moves by the same vector.
+    let s = p.face.solver();
+    let rig = p.face.rig();
+    let jaw = rig.jaw_body.expect("a jaw") as usize;
+    let slide = s.glides()[jaw].translation_cm;
+    assert!((slide.z - thrust).abs() < 1.0e-5, "{slide}");
+    let bodies = s.net().bodies();
+    for &b in std::iter::once(&(jaw as u32)).chain(&rig.jaw_followers) {
+        for &q in &bodies[b as usize].points {
+            let moved = s.position(q) - s.net().rest_positions()[q as usize];
+            assert!(
+                (moved - slide).length() < 1.0e-4,
+                "bone point {q} of body {b} moved {moved}, not {slide}"
+            );
+        }
+    }
 }
 
 /// AU 30: L30 and R30 take the lower lip and chin to opposite sides by the same amount (a turn
