@@ -154,9 +154,10 @@ fn jaw_weights_with_mouth(
         .enumerate()
         .map(|(i, p)| {
             // Between the corners the lips part along the mouth line, so the jaw's edge is sharp there;
-            // beyond the corners the cheek blends over a wider band.
+            // beyond the corners the cheek blends over a wide band (3 cm: the scan jawOpen stretches
+            // the whole cheek between the mouth line and the jaw line; a 0.6 cm band creased it).
             let beyond = smoothstep(0.8 * half_mouth, 1.4 * half_mouth, p.x.abs());
-            let band = 0.06 * s + (0.6 - 0.06) * s * beyond;
+            let band = 0.06 * s + (3.0 - 0.06) * s * beyond;
             let mut below_mouth = smoothstep(0.0, band, mouth_y - p.y);
             if let Some((up, lo)) = lips {
                 let (du, dl) = (up[i], lo[i]);
