@@ -476,11 +476,11 @@ fn setting_muscle_activations_moves_that_side_and_reads_back() {
     assert_eq!(face.step_to_end().len(), 4);
     assert!(face.muscle_status().iter().all(|&v| v == 0.0));
     // Back within the solver's stopping accuracy: each increment stops when the largest move is
-    // under 1e-3 of the mean arc, which on the default head leaves the relaxed corner about 0.04 cm
-    // short of rest (0.01 cm at 1e-4, 0.001 cm at 1e-5: the net itself keeps no memory of the smile).
+    // under 1e-4 of the mean arc, which on the default head leaves the relaxed corner about 0.01 cm
+    // short of rest (0.04 cm at 1e-3, 0.001 cm at 1e-5: the net itself keeps no memory of the smile).
     let back = corner_rise(&neutral, &face.landmarks());
     assert!(
-        back[1].abs() < 0.06,
+        back[1].abs() < 0.02,
         "relaxed, the corner is back within {} cm",
         back[1]
     );

@@ -78,7 +78,7 @@ fn one_face_shared_by_threads_runs_their_calls_one_after_another() {
         t.join().unwrap();
     }
     // The second pose starts from the first's result and relaxes on from there, so the two agree
-    // to the solver's stopping accuracy (its moves end under 1e-3 of the mean arc), not exactly.
+    // to the solver's stopping accuracy (its moves end under 1e-4 of the mean arc), not exactly.
     let end = shared.landmarks();
     for (a, b) in end.iter().zip(&posed) {
         for k in 0..3 {

@@ -64,11 +64,14 @@ impl Face {
     }
 
     /// The solver settings a face uses by default: the parallel backend, converged when the largest
-    /// move is below 1e-3 of the mean arc length (a few micrometres on a head).
+    /// move is below 1e-4 of the mean arc length (0.3 micrometres on a head). A move that small is
+    /// not yet an accuracy of the same size (Jacobi's last moves shrink slowly): measured on both heads,
+    /// 1e-4 leaves the smile's corner 3-4 % short of its equilibrium (1e-5) and one side's smile equal
+    /// to the other's, where 1e-3 left it 15-20 % short and the sides 10 % apart, for 2-3x the sweeps.
     pub fn default_solver_config() -> SolverConfig {
         SolverConfig {
             backend: tension_core::Backend::Parallel,
-            tolerance: 1.0e-3,
+            tolerance: 1.0e-4,
             ..SolverConfig::default()
         }
     }
