@@ -127,12 +127,7 @@ impl StatusChange {
         for &(m, a) in &self.activations {
             solver.set_activation(m, a)?;
         }
-        for &(b, angle) in &self.hinge_angles {
-            solver.set_hinge_angle(b, angle)?;
-        }
-        for &(b, glide) in &self.glides {
-            solver.set_glide(b, glide)?;
-        }
+        solver.set_rigid(&self.hinge_angles, &self.glides)?;
         solver.set_external_forces(&self.forces)?;
         Ok(())
     }

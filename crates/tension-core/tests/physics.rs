@@ -292,6 +292,45 @@ fn a_hinge_turns_its_points_rigidly_and_the_flesh_follows() {
     assert!((d - 0.5).abs() < 1.0e-3, "skin follows the jaw: {d}");
 }
 
+/// Many bodies turned at once by `set_rigid` end where turning them one by one puts them, and a
+/// bad angle among them changes none of them.
+#[test]
+fn several_bodies_turn_at_once_as_one_by_one_and_a_bad_angle_turns_none() {
+    let mut b = NetBuilder::new();
+    let l = b.add_law(law(1.0, 2.0)).unwrap();
+    let mut bodies = Vec::new();
+    for k in 0..6 {
+        let p = b.add_point(Vec3::new(k as f32, -1.0, 1.0), PointKind::Bone).unwrap();
+        let skin = b.add_point(Vec3::new(k as f32, -1.0, 1.5), PointKind::Skin).unwrap();
+        b.add_arc(p, skin, l).unwrap();
+        let hinge = Hinge {
+            pivot: Vec3::new(0.0, 0.1 * k as f32, 0.0),
+            axis: Vec3::X,
+            angle_rad: 0.0,
+        };
+        bodies.push(b.add_rigid_body(&format!("body{k}"), hinge, vec![p]).unwrap());
+    }
+    let net = b.build().unwrap();
+    let angles: Vec<(u32, f32)> = bodies.iter().map(|&body| (body, 0.05 * (body + 1) as f32)).collect();
+    let mut one_by_one = Solver::new(net.clone(), tight());
+    for &(body, a) in &angles {
+        one_by_one.set_hinge_angle(body, a).unwrap();
+    }
+    let mut at_once = Solver::new(net, tight());
+    at_once.set_rigid(&angles, &[]).unwrap();
+    assert_eq!(at_once.positions(), one_by_one.positions());
+    assert_eq!(at_once.hinge_angles(), one_by_one.hinge_angles());
+    let before = at_once.positions().to_vec();
+    let mut bad = angles.clone();
+    bad[3].1 = f32::NAN;
+    assert!(at_once.set_rigid(&bad, &[]).is_err(), "a NaN angle is an error");
+    assert_eq!(at_once.positions(), &before[..], "and nothing moved");
+    assert!(
+        at_once.set_rigid(&[(99, 0.1)], &[]).is_err(),
+        "an unknown body is an error"
+    );
+}
+
 /// A strip of bone points on a body (a hinge about x through the origin), skin 0.5 cm above each,
 /// tied to it and to its neighbours: a toy jaw.
 fn jaw_strip(n: usize) -> (TensionNet, u32, Vec<u32>, Vec<u32>) {

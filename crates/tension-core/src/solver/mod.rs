@@ -510,6 +510,30 @@ impl Solver {
         Ok(())
     }
 
+    /// Turns and slides several rigid bodies at once: every hinge angle and glide is checked first
+    /// (on an error nothing changes), then the bodies' points and floors are moved once. A rig with
+    /// many bodies (a jaw whose followers each turn on a hinge of their own, a hinge per lid-margin
+    /// vertex) moves them all for the cost of one [`Solver::set_hinge_angle`].
+    pub fn set_rigid(&mut self, hinge_angles: &[(u32, f32)], glides: &[(u32, Glide)]) -> Result<(), NetError> {
+        for &(b, angle) in hinge_angles {
+            self.check_hinge_angle(b, angle)?;
+        }
+        for (b, glide) in glides {
+            self.check_glide(*b, glide)?;
+        }
+        if hinge_angles.is_empty() && glides.is_empty() {
+            return Ok(());
+        }
+        for &(b, angle) in hinge_angles {
+            self.hinge_angles[b as usize] = angle;
+        }
+        for &(b, glide) in glides {
+            self.glides[b as usize] = glide;
+        }
+        self.apply_rigid_bodies();
+        Ok(())
+    }
+
     fn apply_rigid_bodies(&mut self) {
         for (b, body) in self.net.bodies.iter().enumerate() {
             let hinge = crate::rigid::Hinge {
