@@ -636,9 +636,9 @@ fn the_jaw_glide_and_the_cheek_air_end_where_one_step_does_in_any_number_of_incr
         .map(|(a, b)| (*a - b).length())
         .fold(0.0f32, f32::max);
     eprintln!("1 vs 5 increments: {worst} cm");
-    // The face's solver stops at a residual move of 1e-3 of the mean arc: a few hundredths of a mm
-    // per sweep, some tenths of a millimetre from the equilibrium (the ffi tests measure 0.04 cm).
-    assert!(worst < 0.03, "5 increments end {worst} cm from one step");
+    // The face's solver stops at a residual move of 1e-4 of the mean arc, a few hundredths of a
+    // millimetre from the equilibrium (measured: 0.002 cm apart).
+    assert!(worst < 0.01, "5 increments end {worst} cm from one step");
 }
 
 /// A rigid status that is not a number (an embedding's bug) is a typed error, and the face does
