@@ -96,7 +96,7 @@ fn jaw_line_y(lm: &[Vec3; 68], x: f32) -> f32 {
 /// Where the skin under the jaw line hangs from the mandible: for a point below the jaw line (more
 /// than the weights' 0.2 cm margin, scaled), the point it follows, between its own place (at the
 /// line) and the nearest point of the lower jaw contour (landmarks 2-14, the mandible's border in 3D),
-/// reached [`BORDER_BLEND_CM`] below the line; `None` above it.
+/// reached 1.5 cm (scaled) below the line; `None` above it.
 ///
 /// The submental and upper-neck skin is not on the bone: it hangs from the border through the
 /// platysma and the investing fascia, so as the jaw opens it follows the border's motion (down and
