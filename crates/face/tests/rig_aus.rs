@@ -692,3 +692,59 @@ fn the_cheeks_puff_as_far_at_any_mesh_resolution() {
     assert!(coarse > 0.25 && fine > 0.25, "{coarse}, {fine}");
     assert!((coarse - fine).abs() < 0.15 * fine, "{coarse} vs {fine}");
 }
+
+/// Showing the tongue (AU 19) drops the jaw a little and parts the lips, and the tongue comes out
+/// between them: its tip ends in front of the lips, and what is in front of the lips lies in the
+/// opening between the upper and the lower lip (it does not pass through closed lips).
+#[test]
+fn the_tongue_comes_out_between_parted_lips() {
+    let head = generate_head(&face::HeadParams::default(), 5000).expect("default head");
+    let tongue = face::parts::generated_parts(&head)
+        .into_iter()
+        .find(|p| p.name == "tongue")
+        .expect("the default head has a tongue");
+    let p = pose(default_face(), "19E");
+    let s = p.scale();
+    assert!(
+        gap(&p.lm) > gap(&p.lm0) + 0.6 * s,
+        "19E parts the lips: {} -> {} cm",
+        gap(&p.lm0),
+        gap(&p.lm)
+    );
+    let at = tongue.placed(&face::parts::PartPose::of(&p.face));
+    let (upper, lower) = (p.lm[62], p.lm[66]);
+    let lips_z = upper.z.max(lower.z);
+    let tip = at.iter().map(|q| q.z).fold(f32::MIN, f32::max);
+    eprintln!(
+        "19E: lip gap {} -> {} cm, tongue tip {} cm in front of the lips",
+        gap(&p.lm0),
+        gap(&p.lm),
+        tip - lips_z
+    );
+    assert!(
+        tip > lips_z + 0.5 * s,
+        "the tongue's tip {tip} must pass the lips at {lips_z}"
+    );
+    // The opening seen from the front: the inner lip contour (landmarks 60-67), corner to corner.
+    let mouth: Vec<Vec3> = (60..68).map(|i| p.lm[i]).collect();
+    let inside = |q: &Vec3| {
+        let mut inside = false;
+        for k in 0..mouth.len() {
+            let (a, b) = (mouth[k], mouth[(k + 1) % mouth.len()]);
+            if (a.y > q.y) != (b.y > q.y) && q.x < a.x + (q.y - a.y) / (b.y - a.y) * (b.x - a.x) {
+                inside = !inside;
+            }
+        }
+        inside
+    };
+    let outside: Vec<&Vec3> = at.iter().filter(|q| q.z > lips_z).collect();
+    assert!(!outside.is_empty());
+    for q in outside {
+        assert!(
+            inside(q),
+            "tongue point {q} in front of the lips must lie in the opening between them ({} < y < {} at the midline)",
+            lower.y,
+            upper.y
+        );
+    }
+}

@@ -285,7 +285,9 @@ pub fn blendshapes_from_aus(i: &AuIntensities) -> Vec<(Blendshape, f32)> {
                 EyeLookOutRight => look_out_right,
                 EyeSquintLeft => side(7, Side::Left).max(side(44, Side::Left)),
                 EyeSquintRight => side(7, Side::Right).max(side(44, Side::Right)),
-                JawOpen => rigid.jaw_open,
+                // The jaw's own units: the small drop that showing the tongue brings is part of
+                // `tongueOut`, as a capture reports it.
+                JawOpen => (JAW_DROP_GAPE * any(26)).max(any(27)),
                 JawLeft => rigid.jaw_sideways.max(0.0),
                 JawRight => (-rigid.jaw_sideways).max(0.0),
                 MouthLeft | MouthRight => 0.0,

@@ -9,6 +9,10 @@ use crate::status::{PerSide, RigidStatus};
 /// Fraction of the full gape that AU 26 (a relaxed jaw drop) reaches at E.
 pub const JAW_DROP_GAPE: f32 = 0.5;
 
+/// Fraction of the full gape that AU 19 (tongue show) opens the jaw at E: the tongue cannot come
+/// out between closed teeth, so showing it drops the jaw a little and parts the lips.
+pub const TONGUE_GAPE: f32 = 0.55;
+
 /// Lid closure, at E, of 41 lid droop, 42 slit, 43 closed, 44 squint, 45 blink, 46 wink.
 pub const LID_CLOSURE: [(u8, f32); 6] = [(41, 0.35), (42, 0.65), (43, 1.0), (44, 0.5), (45, 1.0), (46, 1.0)];
 
@@ -26,10 +30,13 @@ pub fn rigid_status(i: &AuIntensities) -> RigidStatus {
         i.get(au, Laterality::Left) - i.get(au, Laterality::Right).max(i.get(au, Laterality::Unilateral))
     });
     RigidStatus {
-        jaw_open: (JAW_DROP_GAPE * both(26)).max(both(27)).clamp(0.0, 1.0),
+        jaw_open: (JAW_DROP_GAPE * both(26))
+            .max(both(27))
+            .max(TONGUE_GAPE * both(19))
+            .clamp(0.0, 1.0),
         jaw_thrust: both(29),
         jaw_sideways: jaw_sideways.clamp(-1.0, 1.0),
-        lips_part: both(25),
+        lips_part: both(25).max(both(19)),
         head_yaw: signed(51, 52),
         head_pitch: signed(53, 54),
         head_roll: signed(55, 56),
@@ -61,6 +68,19 @@ mod tests {
         let mut j = AuIntensities::new();
         j.set(au(27), Laterality::Both, 1.0);
         assert_eq!(rigid_status(&j).jaw_open, 1.0);
+    }
+
+    #[test]
+    fn tongue_show_drops_the_jaw_and_parts_the_lips() {
+        let mut i = AuIntensities::new();
+        i.set(au(19), Laterality::Both, 1.0);
+        let r = rigid_status(&i);
+        assert_eq!(r.tongue_out, 1.0);
+        assert_eq!(r.jaw_open, TONGUE_GAPE);
+        assert_eq!(r.lips_part, 1.0);
+        // A wider opening from another unit is kept, not narrowed.
+        i.set(au(27), Laterality::Both, 0.8);
+        assert_eq!(rigid_status(&i).jaw_open, 0.8);
     }
 
     #[test]

@@ -252,10 +252,10 @@ impl PerSide {
 ///
 /// | field | range | from |
 /// |---|---|---|
-/// | `jaw_open` | 0..1 | max(0.5 · i26, i27): AU 26 is the passive drop (about half the gape), 27 the full stretch |
+/// | `jaw_open` | 0..1 | max(0.5 · i26, i27, 0.55 · i19): AU 26 is the passive drop (about half the gape), 27 the full stretch; showing the tongue (19) drops the jaw a little |
 /// | `jaw_thrust` | 0..1 | i29 |
 /// | `jaw_sideways` | −1..1 | i30 on the left − i30 on the right (`L30` moves the jaw to the subject's left); a bare `30` has no direction and gives 0 |
-/// | `lips_part` | 0..1 | i25: the relaxation of orbicularis oris that lets the lips separate (the muscle table adds a little depressor labii inferioris activation as well) |
+/// | `lips_part` | 0..1 | max(i25, i19): the relaxation of orbicularis oris that lets the lips separate (the muscle table adds a little depressor labii inferioris activation as well) |
 /// | `head_yaw` | −1..1 | i51 − i52 |
 /// | `head_pitch` | −1..1 | i53 − i54 (up positive) |
 /// | `head_roll` | −1..1 | i55 − i56 (tilt toward the left shoulder positive) |

@@ -3,7 +3,7 @@
 //! Targets, in this order:
 //!
 //! 1. one per action unit of the catalogue that moves the face (the contraction AUs with
-//!    muscles, plus 25, 26, 27, 29, 30, 33, 34, 43 and 45) and per side where FACS scores it on
+//!    muscles, plus 19, 25, 26, 27, 29, 30, 33, 34, 43 and 45) and per side where FACS scores it on
 //!    one side: `AU12_L`, `AU12_R` (subject's left and right), or `AU26` for codes scored on
 //!    both sides only. Each is the skin after posing from neutral to that AU alone at intensity E (1.0).
 //!    A bilateral AU in an animation drives both its `_L` and `_R` targets.
@@ -16,10 +16,11 @@
 //!
 //!    `jawForward`, `jawLeft` and `jawRight` are solved like the rest: the jaw body glides (AU 29,
 //!    30) and the flesh follows; `cheekPuff` is AU 34 on both sides, the air's pressure on the
-//!    cheeks solved with the lips pressed.
+//!    cheeks solved with the lips pressed. `tongueOut` is AU 19: the jaw drops a little and the
+//!    lips part (solved), and the tongue slides out between them.
 //! 3. the ARKit shapes the net has nothing for, posed by kinematics (see [`bake_targets`]):
-//!    `eyeLook*` (the eyeballs turn; the skin stays) and `tongueOut`; with these every one of the
-//!    52 ARKit names moves the skin or a part (eyeballs, teeth, tongue).
+//!    `eyeLook*` (the eyeballs turn; the skin stays); with these every one of the 52 ARKit names
+//!    moves the skin or a part (eyeballs, teeth, tongue).
 //!
 //! Solved targets whose skin moves less than a micrometre (AUs without a muscle in the rig) are
 //! left out.
@@ -57,13 +58,14 @@ pub struct BakedTarget {
     pub parts: PartPose,
 }
 
-/// Whether an AU moves the face when posed alone: contraction codes with muscles, the lips part,
+/// Whether an AU moves the face when posed alone: contraction codes with muscles, tongue show
+/// (the jaw drops a little and the lips part to let the tongue out), the lips part,
 /// jaw drop, mouth stretch, jaw thrust and sideways (the jaw's glide), cheek blow and puff (air
 /// pressure), eyes closed and blink.
 pub fn moves_face(au: ActionUnit) -> bool {
     let info = au.info();
     (info.kind == AuKind::Contraction && !info.muscles.is_empty())
-        || matches!(info.number, 25 | 26 | 27 | 29 | 30 | 33 | 34 | 43 | 45)
+        || matches!(info.number, 19 | 25 | 26 | 27 | 29 | 30 | 33 | 34 | 43 | 45)
 }
 
 /// The AU targets to bake: `(name, AU, side)`.
@@ -178,8 +180,8 @@ pub fn bake_targets(
 }
 
 /// The ARKit shapes that the tension net has nothing for, posed by kinematics: gaze
-/// (`eyeLook*`: the eyeballs turn by [`crate::parts::GAZE_DEG`]) and `tongueOut` (the tongue
-/// slides out).
+/// (`eyeLook*`: the eyeballs turn by [`crate::parts::GAZE_DEG`]), and `tongueOut` as the tongue's
+/// slide alone where the solved AU 19 target is missing (a rig whose skin AU 19 does not move).
 fn kinematic_targets(base: &[Vec3], rest: PartPose) -> Vec<BakedTarget> {
     let mut out = Vec::new();
     let mut push = |b: Blendshape, positions: Vec<Vec3>, parts: PartPose| {

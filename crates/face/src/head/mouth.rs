@@ -106,7 +106,7 @@ impl MouthInterior {
         );
         let tongue = ellipsoid(
             Vec3::new(0.0, s.y - 0.85, arch_front - 3.3),
-            Vec3::new(0.78 * w, 0.55, 2.05),
+            Vec3::new(0.78 * w, 0.45, 2.05),
             rings,
         );
         let colour = |mesh: &Mesh, c: [f32; 3]| vec![srgb_to_linear(c); mesh.vertex_count()];
@@ -124,7 +124,7 @@ impl MouthInterior {
                 part("teeth_lower", teeth_lower, TOOTH, Carrier::Jaw),
                 part("tongue", tongue, TONGUE, Carrier::Tongue),
             ],
-            tongue_out_cm: Vec3::new(0.0, 0.25, 2.6),
+            tongue_out_cm: Vec3::new(0.0, 1.75, 3.0),
         }
     }
 }
