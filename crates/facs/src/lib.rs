@@ -52,7 +52,7 @@ pub use notation::{AuScore, AuSet, MAX_NOTATION_BYTES};
 pub use openface::{
     MAX_COLUMNS, OPENFACE_INTENSITY_AUS, OPENFACE_PRESENCE_AUS, OpenFaceFrame, OpenFaceRecording, Presence,
 };
-pub use rigid::{JAW_DROP_GAPE, LID_CLOSURE, rigid_status};
+pub use rigid::{JAW_DROP_GAPE, LID_CLOSURE, TONGUE_GAPE, rigid_status};
 pub use status::{Channel, MuscleStatus, PerSide, RigidStatus, muscle_status_csv_header};
 pub use table::{CombineRule, MuscleTable, MuscleWeight, WeightSide};
 pub use timeline::{Ease, Event, Peak, Timeline, Track};
