@@ -52,7 +52,7 @@ struct Args {
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
     /// Solver tolerance: converged when the largest move is below this fraction of the mean arc
-    /// length (default: the face's, 1e-3).
+    /// length (default: the face's, 1e-4).
     #[arg(long, value_name = "FRACTION")]
     tolerance: Option<f32>,
     /// Also write each posed head as `<DIR>/<AUs>.obj` (the head's vertex order).
