@@ -214,41 +214,7 @@ fn ict_head_every_au_and_combination_folds_smoothly_without_tearing() {
     assert!(sets.len() >= 30, "the ICT face shows {} AUs", sets.len());
     sets.extend(COMBINATIONS.iter().map(|s| s.to_string()));
     let m = Measurer::new(face, Region::first(9409, mesh.positions.len()));
-    let mut failures = Vec::new();
-    for aus in &sets {
-        let set = AuSet::parse(aus).expect("notation");
-        let got = m.measure(&set, None).expect("pose");
-        let q = got.quality;
-        if !got.converged {
-            failures.push(format!("{aus}: not converged"));
-        }
-        if q.folded_pct > 0.2 {
-            failures.push(format!("{aus}: {} % of the face folded", q.folded_pct));
-        }
-        if q.roughness > 0.1 {
-            failures.push(format!("{aus}: roughness {}", q.roughness));
-        }
-        if q.arcs_past_limit > 0 || q.under_bone > 0 {
-            failures.push(format!(
-                "{aus}: {} arcs at their limit, {} points under bone",
-                q.arcs_past_limit, q.under_bone
-            ));
-        }
-        if aus == "43E" || aus == "45E" {
-            for g in q.eye_gap_ratio {
-                if g >= 0.1 {
-                    failures.push(format!("{aus}: eye gap {g} of neutral"));
-                }
-            }
-        }
-    }
-    assert!(
-        failures.is_empty(),
-        "{} of {} sets fail:\n{}",
-        failures.len(),
-        sets.len(),
-        failures.join("\n")
-    );
+    assert_quality_bar(&m, &sets, &[]);
 }
 
 /// The default head at 7,000 vertices (the fidelity tool's default), every AU at E and every
@@ -262,9 +228,15 @@ fn default_head_every_au_and_combination_folds_smoothly_without_tearing() {
     let mut sets = single_aus(&default_face_at(2000));
     assert!(sets.len() >= 30, "the default face shows {} AUs", sets.len());
     sets.extend(COMBINATIONS.iter().map(|s| s.to_string()));
-    let local = ["38E", "39E"];
+    assert_quality_bar(&m, &sets, &[("38E", 0.15), ("39E", 0.15)]);
+}
+
+/// Issue 9's quality bar on every set: converged, folds at most 0.2 %, roughness at most 0.1 (or the
+/// set's own bound in `rough_bounds`), no arc at its limit, nothing under bone, and 43/45 close both
+/// eyes to under 10 % of the neutral gap. Fails with every set that misses it.
+fn assert_quality_bar(m: &Measurer, sets: &[String], rough_bounds: &[(&str, f32)]) {
     let mut failures = Vec::new();
-    for aus in &sets {
+    for aus in sets {
         let set = AuSet::parse(aus).expect("notation");
         let got = m.measure(&set, None).expect("pose");
         let q = got.quality;
@@ -272,9 +244,12 @@ fn default_head_every_au_and_combination_folds_smoothly_without_tearing() {
             failures.push(format!("{aus}: not converged"));
         }
         if q.folded_pct > 0.2 {
-            failures.push(format!("{aus}: {} % of the head folded", q.folded_pct));
+            failures.push(format!("{aus}: {} % of the measured region folded", q.folded_pct));
         }
-        let rough_max = if local.contains(&aus.as_str()) { 0.15 } else { 0.1 };
+        let rough_max = rough_bounds
+            .iter()
+            .find(|(name, _)| name == aus)
+            .map_or(0.1, |&(_, bound)| bound);
         if q.roughness > rough_max {
             failures.push(format!("{aus}: roughness {}", q.roughness));
         }
