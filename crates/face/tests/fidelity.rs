@@ -126,11 +126,12 @@ fn default_head_keeps_flesh_over_bone_and_closes_the_eyes() {
     }
 }
 
-#[test]
-fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
+/// The ICT scan head's folder, mesh and rig (shipped layout and defaults), or `None` (with a note
+/// that the test skipped) where `TENSION_FACES_DIR` is not set.
+fn ict_face() -> Option<(std::path::PathBuf, Mesh, Face)> {
     let Some(dir) = std::env::var_os("TENSION_FACES_DIR") else {
         eprintln!("skipped: TENSION_FACES_DIR is not set (the ICT head lives in the shared faces folder)");
-        return;
+        return None;
     };
     let dir = std::path::PathBuf::from(dir).join("ict-facekit");
     let mesh = face::load_obj(&dir.join("ict_skin_face_headneck.obj")).expect("ICT head");
@@ -143,6 +144,14 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
         Face::default_solver_config(),
     )
     .expect("rig ICT");
+    Some((dir, mesh, face))
+}
+
+#[test]
+fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
+    let Some((dir, mesh, face)) = ict_face() else {
+        return;
+    };
     let refs = load_references(
         &dir.join("expressions"),
         &dir.join("expressions/map.json"),
@@ -195,21 +204,9 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
 /// skin under the chin bunching as the jaw opens), worst roughness 0.090.
 #[test]
 fn ict_head_every_au_and_combination_folds_smoothly_without_tearing() {
-    let Some(dir) = std::env::var_os("TENSION_FACES_DIR") else {
-        eprintln!("skipped: TENSION_FACES_DIR is not set (the ICT head lives in the shared faces folder)");
+    let Some((_, mesh, face)) = ict_face() else {
         return;
     };
-    let dir = std::path::PathBuf::from(dir).join("ict-facekit");
-    let mesh = face::load_obj(&dir.join("ict_skin_face_headneck.obj")).expect("ICT head");
-    let lm = face::load_landmarks_json(&dir.join("landmarks.json"), mesh.positions.len()).expect("landmarks");
-    let layout = MuscleLayout::default_layout().expect("shipped layout");
-    let face = Face::new(
-        RigInput::new(&mesh, &lm),
-        &layout,
-        &RigConfig::default(),
-        Face::default_solver_config(),
-    )
-    .expect("rig ICT");
     let mut sets = single_aus(&face);
     assert!(sets.len() >= 30, "the ICT face shows {} AUs", sets.len());
     sets.extend(COMBINATIONS.iter().map(|s| s.to_string()));
