@@ -11,6 +11,11 @@ use facs::{AuSet, IntensityScale, Muscle, MuscleStatus, MuscleTable, RigidStatus
 use glam::{Quat, Vec3};
 use tension_core::{Increment, IncrementPolicy, Solver, SolverConfig, StatusChange};
 
+/// Increments of [`Face::settle_status`].
+pub const SETTLE_INCREMENTS: u32 = 2;
+/// How much looser than the solver's tolerance [`Face::settle_status`] solves its intermediate increments.
+pub const SETTLE_LOOSENESS: f32 = 30.0;
+
 /// One frame of a face being driven.
 #[derive(Debug, Clone, Copy)]
 pub struct FaceFrame<'a> {
@@ -99,6 +104,10 @@ impl Face {
         }
     }
 
+    /// Replaces the solver's settings (backend, tolerance, acceleration); the state is kept.
+    pub fn set_solver_config(&mut self, config: SolverConfig) {
+        self.solver.set_config(config);
+    }
     /// Increments per change (default 4).
     pub fn set_increments(&mut self, n: u32) {
         self.increments = n.max(1);
@@ -294,6 +303,51 @@ impl Face {
             );
         }
         Ok(reports)
+    }
+
+    /// Moves the face to a muscle and rigid status where only the end matters (a baked morph
+    /// target, not a frame): in [`SETTLE_INCREMENTS`] increments, all but the last solved to
+    /// [`SETTLE_LOOSENESS`] times the solver's tolerance, the last to the tolerance itself. The
+    /// intermediate increments only keep the nonlinear solve on its path; the last sets the
+    /// accuracy. Measured on the default head (`cargo run --release -p face --example
+    /// settle_accuracy`) over 32 AU targets at E (every other one the bake solves), against one
+    /// increment solved to 2e-6: the largest point error is at most 4.6 % of the largest displacement
+    /// (1-2 % typically), as with four increments at full tolerance (4.4 %), in 0.48 of their
+    /// sweeps (97 a target on average, against 203).
+    /// Returns the last increment's report, its sweeps counting those of every increment.
+    pub fn settle_status(
+        &mut self,
+        muscles: &MuscleStatus,
+        rigid: &RigidStatus,
+    ) -> Result<tension_core::SolveReport, RigError> {
+        let config = self.solver.config().clone();
+        let mut steps = self.begin_status_in(muscles, rigid, SETTLE_INCREMENTS)?;
+        let mut report = tension_core::SolveReport {
+            converged: true,
+            sweeps: 0,
+            residual: 0.0,
+            largest_move_cm: 0.0,
+        };
+        let mut sweeps = 0;
+        while !steps.is_finished() {
+            let last = steps.done() + 1 == steps.of();
+            self.solver.set_config(SolverConfig {
+                tolerance: config.tolerance * if last { 1.0 } else { SETTLE_LOOSENESS },
+                ..config.clone()
+            });
+            let step = self.step_status(&mut steps);
+            if let Ok(Some(inc)) = &step {
+                sweeps += inc.report.sweeps;
+                report = inc.report;
+            }
+            if let Err(e) = step {
+                self.solver.set_config(config);
+                return Err(e);
+            }
+        }
+        self.solver.set_config(config);
+        report.sweeps = sweeps;
+        Ok(report)
     }
 
     /// Prepares moving the face to a muscle and rigid status in the configured number of
