@@ -875,6 +875,30 @@ fn head_weight(d: f32, r: f32) -> f32 {
     (1.0 - t * t).powi(2)
 }
 
+/// Landmarks on the face's midline: nasal bridge and tip, subnasale, the lips' middles, the chin.
+const MIDLINE_LANDMARKS: [usize; 8] = [27, 28, 29, 30, 33, 51, 57, 8];
+/// A paired muscle's heads fade out over this band (cm at layout scale 1) on its side of the midline.
+const MIDLINE_BAND_CM: f32 = 0.25;
+/// How far past the midline a paired muscle's heads reach, as a share of the band: none. With
+/// heads reaching 0.4 bands over it (halves overlapping on the dorsum) the resting left nasalis
+/// carried R6E across the nose (the other half at 1/7.0 of the acting half in Fig. 4).
+const MIDLINE_REACH: f32 = 0.0;
+
+/// How much of a paired muscle's insertion a skin point at `p` may be: 1 on the muscle's own
+/// side of the face's midsagittal plane (through the midline landmarks, normal from the right eye's
+/// outer corner to the left's) from `band` cm away from it, fading to 0 at [`MIDLINE_REACH`]
+/// bands past it. The two halves of a
+/// paired muscle meet at the midline and do not reach over it: each pulls its own side of the
+/// nose's dorsum, the lips and the chin, as the anatomy has them, and neither joins the other side's
+/// skin to its own through its muscle points.
+fn own_side_weight(lm: &[Vec3; 68], mirror: bool, band: f32, p: Vec3) -> f32 {
+    let centre = MIDLINE_LANDMARKS.iter().map(|&i| lm[i]).sum::<Vec3>() / MIDLINE_LANDMARKS.len() as f32;
+    let left = (lm[45] - lm[36]).normalize_or(Vec3::X);
+    let d = (p - centre).dot(left);
+    let own = if mirror { d } else { -d };
+    ((own + MIDLINE_REACH * band) / ((1.0 + MIDLINE_REACH) * band)).clamp(0.0, 1.0)
+}
+
 /// Adds one layout entry's fibers; returns them with each head's arc stiffness.
 #[allow(clippy::too_many_arguments)]
 fn build_entry(
@@ -906,7 +930,10 @@ fn build_entry(
             if !surf.eligible[i] || d >= reach || nrm[i].dot(nrm[v]) < 0.3 {
                 continue;
             }
-            let w = head_weight(d, reach);
+            let mut w = head_weight(d, reach);
+            if !e.midline {
+                w *= own_side_weight(lm, mirror, MIDLINE_BAND_CM * s, pos[i]);
+            }
             if w < 0.02 {
                 continue;
             }
