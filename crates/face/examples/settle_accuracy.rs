@@ -15,7 +15,7 @@ fn solve(face: &Face, m: &MuscleStatus, r: &RigidStatus, tolerance: f32, increme
     f.set_solver_config(tension_core::SolverConfig {
         tolerance,
         max_sweeps: 3000,
-        ..f.solver().config().clone()
+        ..*f.solver().config()
     });
     let sweeps = match increments {
         None => f.settle_status(m, r).expect("settles").sweeps,
@@ -31,7 +31,12 @@ fn solve(face: &Face, m: &MuscleStatus, r: &RigidStatus, tolerance: f32, increme
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let head = face::generate_head(&face::HeadParams::default(), 7000)?;
     let layout = MuscleLayout::default_layout()?;
-    let face = Face::new(RigInput::generated(&head), &layout, &RigConfig::default(), Face::default_solver_config())?;
+    let face = Face::new(
+        RigInput::generated(&head),
+        &layout,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )?;
     let tolerance = face.solver().config().tolerance;
     let base = face.skin_positions();
     let table = MuscleTable::default();
@@ -47,11 +52,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         i.set(au, lat, 1.0);
         let (m, r) = i.to_status(&table);
         let (reference, _) = solve(&face, &m, &r, 2e-6, Some(1));
-        let moved = reference.iter().zip(&base).map(|(a, b)| (*a - *b).length()).fold(0.0f32, f32::max);
+        let moved = reference
+            .iter()
+            .zip(&base)
+            .map(|(a, b)| (*a - *b).length())
+            .fold(0.0f32, f32::max);
         if moved < 1e-3 {
             continue;
         }
-        let error = |p: &[Vec3]| p.iter().zip(&reference).map(|(a, b)| (*a - *b).length()).fold(0.0f32, f32::max) / moved;
+        let error = |p: &[Vec3]| {
+            p.iter()
+                .zip(&reference)
+                .map(|(a, b)| (*a - *b).length())
+                .fold(0.0f32, f32::max)
+                / moved
+        };
         let (settled, s_sweeps) = solve(&face, &m, &r, tolerance, None);
         let (stepped, f_sweeps) = solve(&face, &m, &r, tolerance, Some(4));
         let errors = [error(&settled), error(&stepped)];

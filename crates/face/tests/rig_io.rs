@@ -212,3 +212,70 @@ fn every_increment_is_reported_as_its_own_frame() {
     );
     assert!(zyg.windows(2).all(|w| w[1] > w[0]), "the status ramps: {zyg:?}");
 }
+
+fn largest_gap(a: &[Vec3], b: &[Vec3]) -> f32 {
+    a.iter().zip(b).map(|(p, q)| (*p - *q).length()).fold(0.0, f32::max)
+}
+
+/// `Face::settle_status`, the bake's way to a pose where only the end matters: it lands as close
+/// to the pose's equilibrium as the four increments of `apply_status` do, in fewer sweeps (over a
+/// set of poses), and
+/// leaves the face as `apply_status` would (its status, its solver settings).
+#[test]
+fn settling_lands_at_the_equilibrium_in_fewer_sweeps_than_four_increments() {
+    let neutral = small_face();
+    let config = *neutral.solver().config();
+    let base = neutral.skin_positions();
+    let mut totals = [0u32; 2];
+    for notation in ["R12E", "L4E", "26E", "R20E"] {
+        let (m, r) = neutral.status_for(&facs::AuSet::parse(notation).expect("notation"));
+        // The equilibrium, as near as f32 gets in one increment.
+        let mut reference = neutral.clone();
+        reference.set_solver_config(tension_core::SolverConfig {
+            tolerance: 2e-6,
+            max_sweeps: 5_000,
+            ..config
+        });
+        reference.set_increments(1);
+        reference.apply_status(&m, &r, |_, _| {}).expect("reference");
+        let exact = reference.skin_positions();
+        let moved = largest_gap(&exact, &base);
+        assert!(moved > 0.1, "{notation} moves the skin {moved} cm");
+
+        let mut settled = neutral.clone();
+        let report = settled.settle_status(&m, &r).expect("settles");
+        let mut stepped = neutral.clone();
+        let steps = stepped.apply_status(&m, &r, |_, _| {}).expect("four increments");
+        let stepped_sweeps: u32 = steps.iter().map(|i| i.report.sweeps).sum();
+
+        let settled_error = largest_gap(&settled.skin_positions(), &exact) / moved;
+        let stepped_error = largest_gap(&stepped.skin_positions(), &exact) / moved;
+        eprintln!(
+            "{notation}: settled {:.1} % in {} sweeps, four increments {:.1} % in {stepped_sweeps}",
+            100.0 * settled_error,
+            report.sweeps,
+            100.0 * stepped_error
+        );
+        assert!(report.converged, "{notation}: the last increment converges");
+        assert!(
+            settled_error <= 0.08 && settled_error <= stepped_error + 0.01,
+            "{notation}: settled {:.1} % off the equilibrium, four increments {:.1} %",
+            100.0 * settled_error,
+            100.0 * stepped_error
+        );
+        totals[0] += report.sweeps;
+        totals[1] += stepped_sweeps;
+        // The face ends in the pose's status with its own solver settings.
+        assert_eq!(settled.muscle_status(), stepped.muscle_status(), "{notation}");
+        assert_eq!(settled.rigid_status(), stepped.rigid_status(), "{notation}");
+        assert_eq!(settled.solver().config().tolerance, config.tolerance, "{notation}");
+    }
+    // One pose may take longer (the brow's did once, 261 sweeps against 231); together they take
+    // well under the four increments' sweeps.
+    assert!(
+        totals[0] * 10 < totals[1] * 8,
+        "settling took {} sweeps in all, four increments {}",
+        totals[0],
+        totals[1]
+    );
+}

@@ -320,7 +320,7 @@ impl Face {
         muscles: &MuscleStatus,
         rigid: &RigidStatus,
     ) -> Result<tension_core::SolveReport, RigError> {
-        let config = self.solver.config().clone();
+        let config = *self.solver.config();
         let mut steps = self.begin_status_in(muscles, rigid, SETTLE_INCREMENTS)?;
         let mut report = tension_core::SolveReport {
             converged: true,
@@ -333,7 +333,7 @@ impl Face {
             let last = steps.done() + 1 == steps.of();
             self.solver.set_config(SolverConfig {
                 tolerance: config.tolerance * if last { 1.0 } else { SETTLE_LOOSENESS },
-                ..config.clone()
+                ..config
             });
             let step = self.step_status(&mut steps);
             if let Ok(Some(inc)) = &step {
