@@ -217,7 +217,7 @@ fn ict_head_every_au_and_combination_folds_smoothly_without_tearing() {
 /// The default head at 7,000 vertices (the fidelity tool's default), every AU at E and every
 /// combination: folds at most 0.2 % (worst measured 0.09 %), no arc at its limit, no skin under bone,
 /// 43 and 45 close both eyes, roughness at most 0.1 (worst measured 0.095, 38E) but for the
-/// nostril compressor, held at 0.13 here: 39E (0.118) moves a patch of the nose's side about 1 cm
+/// nostril compressor, held at 0.115 here: 39E (0.103) moves a patch of the nose's side about 1 cm
 /// across, a few rows of the generated grid, up to the dorsum where its pair's insertion meets it,
 /// so the Laplacian of so local a field is large beside its norm.
 #[test]
@@ -226,7 +226,7 @@ fn default_head_every_au_and_combination_folds_smoothly_without_tearing() {
     let mut sets = single_aus(&default_face_at(2000));
     assert!(sets.len() >= 30, "the default face shows {} AUs", sets.len());
     sets.extend(COMBINATIONS.iter().map(|s| s.to_string()));
-    assert_quality_bar(&m, &sets, &[("39E", 0.13)]);
+    assert_quality_bar(&m, &sets, &[("39E", 0.115)]);
 }
 
 /// Issue 9's quality bar on every set: converged, folds at most 0.2 %, roughness at most 0.1 (or the

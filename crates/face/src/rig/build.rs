@@ -69,6 +69,12 @@ pub struct RigConfig {
     /// The share of its depth that the tissue under the skin keeps however hard it is squeezed: the
     /// floor a skin point cannot pass lies this far above the bone.
     pub tissue_min_thickness: f32,
+    /// A paired muscle's heads fade from full weight this far (cm at the reference scale) on its
+    /// own side of the face's midline to none at [`RigConfig::midline_reach`] bands past it: the two
+    /// halves of the nasalis, mentalis or depressors meet at the midline (see `own_side_weight`).
+    pub midline_band_cm: f32,
+    /// How far past the midline a paired muscle's heads reach, as a share of the band (0: none).
+    pub midline_reach: f32,
 }
 
 impl Default for RigConfig {
@@ -90,6 +96,8 @@ impl Default for RigConfig {
             commissure_shape: 4.0,
             modiolus_reach_cm: 1.5,
             tissue_min_thickness: 0.8,
+            midline_band_cm: MIDLINE_BAND_CM,
+            midline_reach: MIDLINE_REACH,
         }
     }
 }
@@ -118,6 +126,8 @@ impl RigConfig {
         "tissue_min_thickness",
         "skin_shape",
         "lid_shape",
+        "midline_band",
+        "midline_reach",
     ];
 
     /// Sets one scalar parameter by name (see [`RigConfig::PARAMETERS`]); the value must be finite
@@ -148,6 +158,8 @@ impl RigConfig {
             "tissue_min_thickness" if value < 1.0 => self.tissue_min_thickness = value,
             "skin_shape" => self.skin.shape = value,
             "lid_shape" => self.lid_skin.shape = value,
+            "midline_band" => self.midline_band_cm = value,
+            "midline_reach" => self.midline_reach = value,
             "skin_limit" | "head_falloff" | "commissure_limit" => {
                 return Err(format!("{name} must be greater than 1, got {value}"));
             }
@@ -878,25 +890,26 @@ fn head_weight(d: f32, r: f32) -> f32 {
 /// Landmarks on the face's midline: nasal bridge and tip, subnasale, the lips' middles, the chin.
 const MIDLINE_LANDMARKS: [usize; 8] = [27, 28, 29, 30, 33, 51, 57, 8];
 /// A paired muscle's heads fade out over this band (cm at layout scale 1) on its side of the midline.
-const MIDLINE_BAND_CM: f32 = 0.25;
-/// How far past the midline a paired muscle's heads reach, as a share of the band: none. With
-/// heads reaching 0.4 bands over it (halves overlapping on the dorsum) the resting left nasalis
-/// carried R6E across the nose (the other half at 1/7.0 of the acting half in Fig. 4).
-const MIDLINE_REACH: f32 = 0.0;
+const MIDLINE_BAND_CM: f32 = 0.5;
+/// How far past the midline a paired muscle's heads reach, as a share of the band: 0.1 cm, so the
+/// halves' insertions overlap a little where they meet (the nasal muscles' aponeurosis over the
+/// dorsum). On the default head, reaching 0.2 bands of 0.5 cm gives 39E roughness 0.103 (none
+/// 0.116); 0.4 bands of 0.25 cm let the resting left nasalis carry R6E across the nose (Fig. 4's
+/// other half at 1/7.0 of the acting half, the bound 1/7).
+const MIDLINE_REACH: f32 = 0.2;
 
 /// How much of a paired muscle's insertion a skin point at `p` may be: 1 on the muscle's own
 /// side of the face's midsagittal plane (through the midline landmarks, normal from the right eye's
-/// outer corner to the left's) from `band` cm away from it, fading to 0 at [`MIDLINE_REACH`]
-/// bands past it. The two halves of a
+/// outer corner to the left's) from `band` cm away from it, fading to 0 at `reach` bands past it. The two halves of a
 /// paired muscle meet at the midline and do not reach over it: each pulls its own side of the
 /// nose's dorsum, the lips and the chin, as the anatomy has them, and neither joins the other side's
 /// skin to its own through its muscle points.
-fn own_side_weight(lm: &[Vec3; 68], mirror: bool, band: f32, p: Vec3) -> f32 {
+fn own_side_weight(lm: &[Vec3; 68], mirror: bool, band: f32, reach: f32, p: Vec3) -> f32 {
     let centre = MIDLINE_LANDMARKS.iter().map(|&i| lm[i]).sum::<Vec3>() / MIDLINE_LANDMARKS.len() as f32;
     let left = (lm[45] - lm[36]).normalize_or(Vec3::X);
     let d = (p - centre).dot(left);
     let own = if mirror { d } else { -d };
-    ((own + MIDLINE_REACH * band) / ((1.0 + MIDLINE_REACH) * band)).clamp(0.0, 1.0)
+    ((own + reach * band) / ((1.0 + reach) * band)).clamp(0.0, 1.0)
 }
 
 /// Adds one layout entry's fibers; returns them with each head's arc stiffness.
@@ -932,7 +945,7 @@ fn build_entry(
             }
             let mut w = head_weight(d, reach);
             if !e.midline {
-                w *= own_side_weight(lm, mirror, MIDLINE_BAND_CM * s, pos[i]);
+                w *= own_side_weight(lm, mirror, cfg.midline_band_cm * s, cfg.midline_reach, pos[i]);
             }
             if w < 0.02 {
                 continue;
