@@ -4,8 +4,7 @@
 
 use std::path::Path;
 
-use face::rig::{MuscleLayout, RigConfig, RigInput};
-use face::{Face, GeneratedHead, HeadParams, generate_head};
+use face::{Face, GeneratedHead};
 use facs::{AuIntensities, AuSet, IntensityScale, MuscleTable, Timeline};
 
 use crate::error::AnimateError;
@@ -149,15 +148,10 @@ pub fn load_timeline_with(
 
 /// The default head at `resolution` vertices and its rigged face.
 pub fn default_face(resolution: usize) -> Result<(GeneratedHead, Face), AnimateError> {
-    let head = generate_head(&HeadParams::default(), resolution)?;
-    let layout = MuscleLayout::default_layout().map_err(face::RigError::from)?;
-    let face = Face::new(
-        RigInput::generated(&head),
-        &layout,
-        &RigConfig::default(),
-        Face::default_solver_config(),
-    )?;
-    Ok((head, face))
+    face::rig::default_face(resolution).map_err(|e| match e {
+        face::RigError::Head(e) => AnimateError::Head(e),
+        e => AnimateError::from(e),
+    })
 }
 
 /// Solves `plan` on `face` frame by frame (each change in the face's configured increments,

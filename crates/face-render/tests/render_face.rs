@@ -1,7 +1,7 @@
 //! `FaceRenderer` on a small default head: the same input renders the same pixels, every view
 //! and style draws something, the head AUs turn the head, and the landmarks project into the image.
 
-use face::{Face, GeneratedHead, HeadParams, MuscleLayout, RigConfig, RigInput, generate_head};
+use face::{Face, GeneratedHead};
 use face_render::{FaceAssets, FacePose, FaceRenderer, FaceStyle, View};
 use tension_render::{RenderConfig, RenderError, Renderer};
 
@@ -30,15 +30,7 @@ fn gpu_available() -> bool {
 
 /// The generated head at `resolution` vertices, rigged with the shipped layout.
 fn default_face(resolution: usize) -> Result<(GeneratedHead, Face), Box<dyn std::error::Error>> {
-    let head = generate_head(&HeadParams::default(), resolution)?;
-    let layout = MuscleLayout::default_layout()?;
-    let face = Face::new(
-        RigInput::generated(&head),
-        &layout,
-        &RigConfig::default(),
-        Face::default_solver_config(),
-    )?;
-    Ok((head, face))
+    Ok(face::rig::default_face(resolution)?)
 }
 
 #[test]

@@ -4,8 +4,8 @@
 //! largest displacement) and the sweeps each takes:
 //! `cargo run --release -p face --example settle_accuracy`.
 
+use face::Face;
 use face::export::bake::au_target_list;
-use face::{Face, MuscleLayout, RigConfig, RigInput};
 use facs::{AuIntensities, Laterality, MuscleStatus, MuscleTable, RigidStatus, Side};
 use glam::Vec3;
 
@@ -29,14 +29,7 @@ fn solve(face: &Face, m: &MuscleStatus, r: &RigidStatus, tolerance: f32, increme
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let head = face::generate_head(&face::HeadParams::default(), 7000)?;
-    let layout = MuscleLayout::default_layout()?;
-    let face = Face::new(
-        RigInput::generated(&head),
-        &layout,
-        &RigConfig::default(),
-        Face::default_solver_config(),
-    )?;
+    let (_, face) = face::rig::default_face(7000)?;
     let tolerance = face.solver().config().tolerance;
     let base = face.skin_positions();
     let table = MuscleTable::default();

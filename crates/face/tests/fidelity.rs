@@ -2,12 +2,12 @@
 //! what they say about the rig on the default head and, when `TENSION_FACES_DIR` is set, on the ICT
 //! scan head against its own scan-derived shapes.
 
+use face::Mesh;
 use face::fidelity::{
     Adjacency, COMBINATIONS, Measurer, Region, cosine, displacement, folded_fraction, load_references, norm, roughness,
     single_aus,
 };
 use face::rig::{Face, MuscleLayout, RigConfig, RigInput};
-use face::{Mesh, generate_head};
 use facs::AuSet;
 use glam::Vec3;
 
@@ -80,15 +80,7 @@ fn folds_cosine_and_amplitude_follow_their_definitions() {
 
 /// The default head at `resolution` vertices, rigged with the shipped layout.
 fn default_face_at(resolution: usize) -> Face {
-    let head = generate_head(&face::HeadParams::default(), resolution).expect("default head");
-    let layout = MuscleLayout::default_layout().expect("shipped layout");
-    Face::new(
-        RigInput::generated(&head),
-        &layout,
-        &RigConfig::default(),
-        Face::default_solver_config(),
-    )
-    .expect("rig")
+    face::rig::default_face(resolution).expect("default face").1
 }
 
 /// The default head at `resolution` vertices, rigged with the shipped layout, measured everywhere.

@@ -7,15 +7,7 @@ use face::{HeadParams, generate_head};
 use glam::Vec3;
 
 fn small_face() -> Face {
-    let head = generate_head(&HeadParams::default(), 2500).expect("head");
-    let layout = MuscleLayout::default_layout().expect("layout");
-    Face::new(
-        RigInput::generated(&head),
-        &layout,
-        &RigConfig::default(),
-        Face::default_solver_config(),
-    )
-    .expect("rig")
+    face::rig::default_face(2500).expect("default face").1
 }
 
 fn assets() -> std::path::PathBuf {

@@ -88,4 +88,22 @@ pub enum RigError {
     /// Bad FACS notation.
     #[error("FACS: {0}")]
     Facs(#[from] facs::NotationError),
+    /// The default head could not be generated (see [`default_face`]).
+    #[error(transparent)]
+    Head(#[from] crate::error::HeadError),
+}
+
+/// The generated default head at `resolution` vertices and its face, rigged with the shipped
+/// layout, the default rig settings and [`Face::default_solver_config`]: what `animate` shows
+/// without `--face`.
+pub fn default_face(resolution: usize) -> Result<(GeneratedHead, Face), RigError> {
+    let head = crate::generate_head(&crate::HeadParams::default(), resolution)?;
+    let layout = MuscleLayout::default_layout()?;
+    let face = Face::new(
+        RigInput::generated(&head),
+        &layout,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )?;
+    Ok((head, face))
 }
