@@ -151,6 +151,7 @@ impl From<face::RigError> for Error {
         use face::RigError as E;
         match e {
             E::Layout(layout) => layout.into(),
+            E::Head(head) => head.into(),
             E::Landmarks(_) => Error::from_source(TensionStatus::Landmarks, &e),
             E::Solve(_) => Error::from_source(TensionStatus::Solver, &e),
             E::Facs(_) => Error::from_source(TensionStatus::Notation, &e),
