@@ -1,5 +1,6 @@
-//! Solver benchmarks: sweep throughput (arc-updates per second) and time to converge, on synthetic
-//! skin-over-bone sheets of about 1k, 10k, 100k and 1M points, against the prefactored
+//! Solver benchmarks: sweep throughput (arc-end updates per second: each arc counts once per end,
+//! so springs per second are half of it) and time to converge, on synthetic skin-over-bone sheets
+//! of about 1k, 10k, 100k and 1M points, against the prefactored
 //! sparse-Cholesky local/global mass-spring solver of Liu et al. 2013 built on faer.
 //!
 //! Run: `cargo bench -p tension-core --bench solver` (TENSION_BENCH_SIZES=1000,10000 to limit sizes).
