@@ -111,7 +111,8 @@ fn key(i: &AuIntensities) -> String {
 type SolvedPose = (Vec<Vec3>, PartPose);
 
 /// Bakes every target from `neutral` (a relaxed face, left as it is): the distinct poses are
-/// solved in parallel on clones, each by [`Face::settle_status`] (a target is an end, not a frame). `on_done` is called after each solve (for a progress bar).
+/// solved in parallel on clones, each by [`Face::settle_status`] (a target is an end, not a
+/// frame). `on_done` is called after each solve (for a progress bar).
 /// The kinematic ARKit shapes follow the solved ones (see the module docs).
 pub fn bake_targets(
     neutral: &Face,

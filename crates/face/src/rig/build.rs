@@ -71,7 +71,7 @@ pub struct RigConfig {
     pub tissue_min_thickness: f32,
     /// A paired muscle's heads fade from full weight this far (cm at the reference scale) on its
     /// own side of the face's midline to none at [`RigConfig::midline_reach`] bands past it: the two
-    /// halves of the nasalis, mentalis or depressors meet at the midline (see `own_side_weight`).
+    /// halves of the nasalis, mentalis or depressors meet at the midline (see `Midline::own_side_weight`).
     pub midline_band_cm: f32,
     /// How far past the midline a paired muscle's heads reach, as a share of the band (0: none).
     pub midline_reach: f32,
@@ -898,18 +898,32 @@ const MIDLINE_BAND_CM: f32 = 0.5;
 /// other half at 1/7.0 of the acting half, the bound 1/7).
 const MIDLINE_REACH: f32 = 0.2;
 
-/// How much of a paired muscle's insertion a skin point at `p` may be: 1 on the muscle's own
-/// side of the face's midsagittal plane (through the midline landmarks, normal from the right eye's
-/// outer corner to the left's) from `band` cm away from it, fading to 0 at `reach` bands past it. The two halves of a
-/// paired muscle meet at the midline and do not reach over it: each pulls its own side of the
-/// nose's dorsum, the lips and the chin, as the anatomy has them, and neither joins the other side's
-/// skin to its own through its muscle points.
-fn own_side_weight(lm: &[Vec3; 68], mirror: bool, band: f32, reach: f32, p: Vec3) -> f32 {
-    let centre = MIDLINE_LANDMARKS.iter().map(|&i| lm[i]).sum::<Vec3>() / MIDLINE_LANDMARKS.len() as f32;
-    let left = (lm[45] - lm[36]).normalize_or(Vec3::X);
-    let d = (p - centre).dot(left);
-    let own = if mirror { d } else { -d };
-    ((own + reach * band) / ((1.0 + reach) * band)).clamp(0.0, 1.0)
+/// The face's midsagittal plane, for keeping a paired muscle's insertion on its own side: through
+/// the midline landmarks, its normal from the right eye's outer corner to the left's.
+struct Midline {
+    centre: Vec3,
+    left: Vec3,
+}
+
+impl Midline {
+    fn of(lm: &[Vec3; 68]) -> Midline {
+        let centre = MIDLINE_LANDMARKS.iter().map(|&i| lm[i]).sum::<Vec3>() / MIDLINE_LANDMARKS.len() as f32;
+        Midline {
+            centre,
+            left: (lm[45] - lm[36]).normalize_or(Vec3::X),
+        }
+    }
+
+    /// How much of a paired muscle's insertion a skin point at `p` may be: 1 from `band` cm away
+    /// on the muscle's own side (the left when `mirror`), fading to 0 at `reach` bands past the
+    /// plane. The two halves of a paired muscle meet at the midline and do not reach over it: each
+    /// pulls its own side of the nose's dorsum, the lips and the chin, as the anatomy has them, and
+    /// neither joins the other side's skin to its own through its muscle points.
+    fn own_side_weight(&self, mirror: bool, band: f32, reach: f32, p: Vec3) -> f32 {
+        let d = (p - self.centre).dot(self.left);
+        let own = if mirror { d } else { -d };
+        ((own + reach * band) / ((1.0 + reach) * band)).clamp(0.0, 1.0)
+    }
 }
 
 /// Adds one layout entry's fibers; returns them with each head's arc stiffness.
@@ -926,6 +940,7 @@ fn build_entry(
 ) -> Result<(Vec<Fiber>, Vec<Vec<f32>>), RigError> {
     let no_surface = || RigError::Hint(format!("{}: no front-facing skin under the muscle", e.muscle.name()));
     let anatomical_reach = e.head_radius_cm * s * cfg.head_falloff;
+    let midline = Midline::of(lm);
     let (pos, nrm) = (surf.pos, surf.nrm);
     let mut fibers = Vec::new();
     let mut head_k = Vec::new();
@@ -945,7 +960,7 @@ fn build_entry(
             }
             let mut w = head_weight(d, reach);
             if !e.midline {
-                w *= own_side_weight(lm, mirror, cfg.midline_band_cm * s, cfg.midline_reach, pos[i]);
+                w *= midline.own_side_weight(mirror, cfg.midline_band_cm * s, cfg.midline_reach, pos[i]);
             }
             if w < 0.02 {
                 continue;

@@ -322,32 +322,30 @@ impl Face {
     ) -> Result<tension_core::SolveReport, RigError> {
         let config = *self.solver.config();
         let mut steps = self.begin_status_in(muscles, rigid, SETTLE_INCREMENTS)?;
-        let mut report = tension_core::SolveReport {
+        let mut settle = || -> Result<Option<tension_core::SolveReport>, RigError> {
+            let (mut last, mut sweeps) = (None, 0);
+            while !steps.is_finished() {
+                let loose = steps.done() + 1 < steps.of();
+                self.solver.set_config(SolverConfig {
+                    tolerance: config.tolerance * if loose { SETTLE_LOOSENESS } else { 1.0 },
+                    ..config
+                });
+                if let Some(inc) = self.step_status(&mut steps)? {
+                    sweeps += inc.report.sweeps;
+                    last = Some(inc.report);
+                }
+            }
+            Ok(last.map(|r| tension_core::SolveReport { sweeps, ..r }))
+        };
+        let result = settle();
+        // The face keeps its own settings, whatever happened.
+        self.solver.set_config(config);
+        Ok(result?.unwrap_or(tension_core::SolveReport {
             converged: true,
             sweeps: 0,
             residual: 0.0,
             largest_move_cm: 0.0,
-        };
-        let mut sweeps = 0;
-        while !steps.is_finished() {
-            let last = steps.done() + 1 == steps.of();
-            self.solver.set_config(SolverConfig {
-                tolerance: config.tolerance * if last { 1.0 } else { SETTLE_LOOSENESS },
-                ..config
-            });
-            let step = self.step_status(&mut steps);
-            if let Ok(Some(inc)) = &step {
-                sweeps += inc.report.sweeps;
-                report = inc.report;
-            }
-            if let Err(e) = step {
-                self.solver.set_config(config);
-                return Err(e);
-            }
-        }
-        self.solver.set_config(config);
-        report.sweeps = sweeps;
-        Ok(report)
+        }))
     }
 
     /// Prepares moving the face to a muscle and rigid status in the configured number of
