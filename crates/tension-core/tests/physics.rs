@@ -567,24 +567,26 @@ fn hitting_the_sweep_cap_is_reported_as_not_converged() {
 fn chebyshev_reaches_the_same_equilibrium_in_fewer_sweeps() {
     let sh = sheet(&SheetSpec::new(40, 40)).unwrap();
     let m = sh.muscle.unwrap();
-    let mut plain = Solver::new(
-        sh.net.clone(),
-        SolverConfig {
-            tolerance: 1.0e-5,
-            ..SolverConfig::plain()
-        },
-    );
-    let mut fast = Solver::new(
-        sh.net,
-        SolverConfig {
-            tolerance: 1.0e-5,
-            ..SolverConfig::default()
-        },
-    );
-    plain.set_activation(m, 1.0).unwrap();
-    fast.set_activation(m, 1.0).unwrap();
-    let rp = plain.solve().unwrap();
-    let rf = fast.solve().unwrap();
+    let solve = |config: SolverConfig| {
+        let mut s = Solver::new(sh.net.clone(), config);
+        s.set_activation(m, 1.0).unwrap();
+        let r = s.solve().unwrap();
+        (s, r)
+    };
+    // The equilibrium itself: solved far past the tolerance below (to the f32 floor).
+    let (exact, _) = solve(SolverConfig {
+        tolerance: 1.0e-8,
+        max_sweeps: 20_000,
+        ..SolverConfig::default()
+    });
+    let (plain, rp) = solve(SolverConfig {
+        tolerance: 1.0e-5,
+        ..SolverConfig::plain()
+    });
+    let (fast, rf) = solve(SolverConfig {
+        tolerance: 1.0e-5,
+        ..SolverConfig::default()
+    });
     assert!(rp.converged && rf.converged, "{rp:?} {rf:?}");
     assert!(
         rf.sweeps * 2 < rp.sweeps,
@@ -592,17 +594,24 @@ fn chebyshev_reaches_the_same_equilibrium_in_fewer_sweeps() {
         rf.sweeps,
         rp.sweeps
     );
-    let worst = plain
+    let error = |s: &Solver| {
+        s.positions()
+            .iter()
+            .zip(exact.positions())
+            .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
+            .fold(0.0, f32::max)
+    };
+    let moved = exact
         .positions()
         .iter()
-        .zip(fast.positions())
-        .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
+        .zip(sh.net.rest_positions())
+        .map(|(a, b)| (Vec3::from_slice(a) - *b).length())
         .fold(0.0, f32::max);
-    assert!(worst < 1.0e-3 * sh_spacing(), "equilibria differ by {worst} cm");
-}
-
-fn sh_spacing() -> f32 {
-    SheetSpec::new(2, 2).spacing_cm
+    // The same stopping tolerance leaves the accelerated solve at least as close to the
+    // equilibrium as plain Jacobi, and within 1 % of the largest displacement.
+    let (ep, ef) = (error(&plain), error(&fast));
+    assert!(ef <= ep, "chebyshev {ef} cm from the equilibrium, plain {ep} cm");
+    assert!(ef < 0.01 * moved, "chebyshev {ef} cm off of a {moved} cm displacement");
 }
 
 #[test]

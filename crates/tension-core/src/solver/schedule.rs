@@ -11,8 +11,18 @@ pub(crate) const STALL_SWEEPS: u32 = 400;
 /// The best residual counts as improved when a sweep's residual is below this share of it.
 pub(crate) const IMPROVEMENT: f32 = 0.99;
 /// An accelerated sweep whose residual grows past this multiple of the last one restarts the
-/// schedule with a larger spectral radius.
+/// schedule (plain sweeps, then acceleration again, with the same spectral radius: such a jump comes
+/// from a constraint switching, a floor or the stretch guard, not from a too small radius, which
+/// only slows the solve down; [`ADAPT_WINDOW`] raises that).
 pub(crate) const RESTART_GROWTH: f32 = 2.0;
+/// Every this many accelerated sweeps the schedule compares the residual norm's decay over them
+/// with what its spectral radius promises; where the solve is much slower, the radius is raised to
+/// the eigenvalue that explains the observed decay (the largest eigenvalue of the plain iteration,
+/// which an early estimate or the configured value understated: smooth modes across a large net).
+pub(crate) const ADAPT_WINDOW: u32 = 16;
+/// The radius is raised when the decay per sweep is worse than this share of the way from the
+/// promised rate to 1 (0.5: the solve runs at less than half its promised speed).
+const ADAPT_SLOW: f64 = 0.5;
 /// A solve diverges when its residual grows past this multiple of its first sweep's residual
 /// while also larger than the mean arc rest length.
 pub(crate) const DIVERGED_GROWTH: f32 = 1.0e4;
@@ -71,6 +81,8 @@ pub(crate) struct Schedule {
     pub(crate) since_restart: u32,
     pub(crate) first_residual: Option<f32>,
     last_norm: f64,
+    /// The residual norm at the start of the current window of accelerated sweeps.
+    window_norm: f64,
     pub(crate) last_residual: f32,
     pub(crate) best: f32,
     pub(crate) since_best: u32,
@@ -99,6 +111,7 @@ impl Schedule {
             since_restart: 0,
             first_residual: None,
             last_norm: 0.0,
+            window_norm: 0.0,
             last_residual: f32::INFINITY,
             best: f32::INFINITY,
             since_best: 0,
@@ -136,6 +149,38 @@ impl Schedule {
     /// cannot be planned before it is read back).
     pub(crate) fn estimates_rho(&self, accelerating: bool) -> bool {
         !accelerating && self.auto_rho && self.since_restart + 1 == self.delay
+    }
+
+    /// Whether this (planned) sweep ends a window of [`ADAPT_WINDOW`] accelerated sweeps, after
+    /// which the spectral radius may change (so the GPU ends its batch there).
+    pub(crate) fn ends_window(&self, accelerating: bool) -> bool {
+        accelerating
+            && self.since_restart > self.delay + ADAPT_WINDOW
+            && (self.since_restart - self.delay).is_multiple_of(ADAPT_WINDOW)
+    }
+
+    /// Compares the decay of the residual norm over the last window with the rate the radius
+    /// promises and raises the radius if the solve is much slower (see [`ADAPT_WINDOW`]).
+    fn adapt(&mut self, norm: f64) {
+        let Some(rho) = self.rho else { return };
+        if self.window_norm > 0.0 && norm > 0.0 {
+            let q = (norm / self.window_norm).powf(1.0 / f64::from(ADAPT_WINDOW));
+            let rho = f64::from(rho);
+            let promised = 2.0 / (1.0 + (1.0 - rho * rho).max(0.0).sqrt()) - 1.0;
+            if q < 1.0 && q > promised + ADAPT_SLOW * (1.0 - promised) {
+                // The eigenvalue lambda whose mode decays by q a sweep under the two-term recurrence
+                // e' = omega lambda e + (1 - omega) e_prev: q^2 - omega lambda q + omega - 1 = 0.
+                let omega = f64::from(self.omega);
+                let lambda = (q * q + omega - 1.0) / (omega * q);
+                if lambda > rho {
+                    // A window's decay can be a transient of the recurrence as much as a slow mode:
+                    // the gap to 1 shrinks at most fourfold a window.
+                    let raised = lambda.min(1.0 - 0.25 * (1.0 - rho));
+                    self.rho = Some((raised as f32).clamp(RHO_RANGE.0, RHO_RANGE.1));
+                }
+            }
+        }
+        self.window_norm = norm;
     }
 
     /// Takes in sweep `sweep`'s reductions (planned by the last [`Schedule::plan`], `accelerating`
@@ -186,11 +231,17 @@ impl Schedule {
             self.rho = Some(((norm / self.last_norm) as f32).clamp(RHO_RANGE.0, RHO_RANGE.1));
         }
         if accelerating && r > RESTART_GROWTH * self.last_residual {
-            // The estimate was too optimistic: restart with a larger spectral radius.
-            self.rho = self.rho.map(|r| 0.5 * (1.0 + r));
+            // A constraint switched: restart the acceleration from here.
             self.since_restart = 0;
+            self.window_norm = 0.0;
             reset = true;
         } else {
+            if accelerating && self.since_restart == self.delay + ADAPT_WINDOW {
+                // The first window opens after the recurrence's start-up transient.
+                self.window_norm = norm;
+            } else if self.ends_window(accelerating) {
+                self.adapt(norm);
+            }
             self.since_restart += 1;
         }
         self.last_norm = norm;
@@ -237,6 +288,48 @@ mod tests {
         // Damping has a floor.
         run(&mut s, std::iter::repeat_n(0.03, 10 * STALL_SWEEPS as usize));
         assert_eq!(s.gamma_scale(), MIN_DAMPING);
+    }
+
+    /// The residuals of a linear mode with eigenvalue `lambda` under the schedule's own weights
+    /// (e' = omega lambda e + (1 - omega) e_prev), for `sweeps` sweeps; returns the radius after.
+    fn mode(lambda: f32, sweeps: usize) -> Option<f32> {
+        let config = SolverConfig::default();
+        let mut s = Schedule::new(&config, 1.0);
+        let mut report = SolveReport {
+            converged: false,
+            sweeps: 0,
+            residual: f32::INFINITY,
+            largest_move_cm: 0.0,
+        };
+        let (mut e, mut prev) = (1.0f64, 1.0f64);
+        for sweep in 0..sweeps {
+            let (omega, accelerating) = s.plan();
+            let next = f64::from(omega) * f64::from(lambda) * e + (1.0 - f64::from(omega)) * prev;
+            // The residual move of a mode is proportional to its error.
+            let r = (next * (1.0 - f64::from(lambda))).abs() as f32;
+            let seen = Observed {
+                residual_max: r,
+                residual_sq: f64::from(r * r),
+                move_max: r,
+            };
+            let step = s.observe(sweep as u32, seen, accelerating, &mut report);
+            (prev, e) = (e, next);
+            if matches!(step, Step::ResetPrev) {
+                prev = e;
+            }
+        }
+        s.rho
+    }
+
+    #[test]
+    fn a_slow_mode_raises_the_spectral_radius_to_its_eigenvalue() {
+        // The default radius 0.99 promises 0.75 a sweep; a smooth mode at 0.998 decays far slower,
+        // so the radius rises to about it (a window's decay mixes the recurrence's two roots, so
+        // a little past it), which speeds that mode up.
+        let rho = mode(0.998, 400).expect("a radius");
+        assert!(rho > 0.995 && rho <= 0.999, "radius {rho}");
+        // A mode inside the radius decays as promised: the radius stays.
+        assert_eq!(mode(0.95, 400), Some(0.99));
     }
 
     #[test]

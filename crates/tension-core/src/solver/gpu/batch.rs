@@ -150,7 +150,8 @@ fn solve_on(solver: &mut Solver, b: &mut NetBuffers, max_sweeps: u32) -> Result<
                 acc,
                 first,
             ));
-            let ends = plan.estimates_rho(acc);
+            // The schedule may change its radius after this sweep: the batch ends there.
+            let ends = plan.estimates_rho(acc) || plan.ends_window(acc);
             plan.since_restart += 1;
             if ends {
                 break;

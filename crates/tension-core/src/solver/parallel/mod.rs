@@ -13,8 +13,10 @@
 //! reference formulas in the reference order (no fused multiply-adds, no approximate reciprocals,
 //! padding slots masked out), so its positions are bit-identical to [`reference::sweep`].
 //!
-//! Elsewhere a portable loop over the same layout runs (auto-vectorised, AVX2 where the CPU has it);
-//! it uses the spring law rearranged to one division per arc and agrees with the reference to rounding.
+//! On x86-64 CPUs with AVX2 but not AVX-512 (AMD Zen 2 and 3, older Intel) each slice is two halves of
+//! 8 lanes through the same formulas in the same order (`avx2`), so its positions are bit-identical
+//! to the reference too. Elsewhere a portable loop over the same layout runs; it uses the spring law
+//! rearranged to one division per arc and agrees with the reference to rounding.
 
 use super::{SweepInput, SweepStats};
 use crate::net::{SLICE, TensionNet};
@@ -150,11 +152,24 @@ fn sweep_task(net: &TensionNet, input: &SweepInput, out: &mut [[f32; 4]], first_
         // covers the net and that point and law indices fit the kernel's 32-bit gather offsets.
         #[cfg(target_arch = "x86_64")]
         Isa::Avx512 => unsafe { avx512::sweep_task(net, input, out, first_slice) },
-        _ => sweep_slices(net, input, out, first_slice, isa),
+        // SAFETY: AVX2 was detected on this CPU; `sweep_on` checked that every per-point array
+        // covers the net.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 if net.laws.iter().any(|l| l.shape != 0.0) => unsafe {
+            avx2::sweep_task::<true>(net, input, out, first_slice)
+        },
+        // SAFETY: as for the arm above.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { avx2::sweep_task::<false>(net, input, out, first_slice) },
+        _ => sweep_slices(net, input, out, first_slice),
     }
 }
 
 mod portable;
+
+// The AVX2 sweep (x86-64 without AVX-512).
+#[cfg(target_arch = "x86_64")]
+mod avx2;
 
 // The AVX-512 kernel and its safety contract. Its intrinsics are stable since Rust 1.89, the
 // workspace's `rust-version`.
@@ -333,16 +348,42 @@ mod tests {
     }
 
     #[test]
+    fn the_avx2_loop_is_bit_identical_to_the_reference() {
+        #[cfg(target_arch = "x86_64")]
+        let has_avx2 = std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma");
+        #[cfg(not(target_arch = "x86_64"))]
+        let has_avx2 = false;
+        if !has_avx2 {
+            eprintln!("skipped: no AVX2 on this CPU, nothing to compare");
+            return;
+        }
+        // A CPU with AVX2 but not AVX-512 must run this loop.
+        assert_ne!(
+            isa(),
+            Isa::Portable,
+            "this CPU has AVX2 but the sweep chose the portable loop"
+        );
+        for net in nets() {
+            // Small moves, large moves (the stretch guard and the floors bite), plain and accelerated.
+            for (amplitude, force, omega) in [(0.01, 0.01, 1.0), (0.08, 5.0, 1.7), (0.2, 100.0, 1.2)] {
+                let s = state(&net, amplitude, force);
+                let inp = input(&s, omega);
+                let mut want = vec![[0.0; 4]; net.point_count()];
+                let mut got = vec![[0.0; 4]; net.point_count()];
+                let r = reference::sweep(&net, &inp, &mut want);
+                let p = sweep_on(&net, &inp, &mut got, None, Isa::Avx2);
+                assert_eq!(bits(&got), bits(&want), "positions differ (amplitude {amplitude})");
+                assert_eq!(p.residual_max.to_bits(), r.residual_max.to_bits());
+                assert_eq!(p.move_max.to_bits(), r.move_max.to_bits());
+                assert_eq!(p.non_finite, r.non_finite);
+                assert!((p.residual_sq - r.residual_sq).abs() <= 1.0e-12 * r.residual_sq);
+            }
+        }
+    }
+
+    #[test]
     fn the_portable_loop_matches_the_reference_to_rounding() {
-        let isas = if detect() == Isa::Portable {
-            vec![Isa::Portable]
-        } else {
-            vec![Isa::Portable, Isa::Avx2]
-        };
-        for (net, isa) in nets()
-            .into_iter()
-            .flat_map(|net| isas.iter().map(move |&i| (net.clone(), i)))
-        {
+        for (net, isa) in nets().into_iter().map(|net| (net, Isa::Portable)) {
             let s = state(&net, 0.01, 0.01);
             let inp = input(&s, 1.3);
             let mut want = vec![[0.0; 4]; net.point_count()];

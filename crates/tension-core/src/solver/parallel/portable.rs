@@ -1,8 +1,7 @@
 //! The portable sweep loop: the reference's gather and advance over the sliced rows, 16 points at
-//! a time, written so that the compiler vectorises it (AVX2 and FMA where the CPU has them). The
-//! spring law is rearranged to one division per arc, so it agrees with the reference to rounding.
+//! a time, for CPUs without AVX2 (and other architectures), written for the compiler to vectorise.
+//! The spring law is rearranged to one division per arc, so it agrees with the reference to rounding.
 
-use super::Isa;
 use crate::net::{SLICE, TensionNet};
 use crate::solver::{SweepInput, SweepStats, reference};
 use crate::spring::LIMIT_GUARD;
@@ -98,21 +97,12 @@ unsafe fn gather_slice(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
     acc
 }
 
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2,fma")]
-unsafe fn gather_slice_avx2(net: &TensionNet, x: &[[f32; 4]], g: usize) -> Gathered {
-    // SAFETY: `gather_slice` is safe code; the caller has checked that the CPU has AVX2 and FMA,
-    // which is all this function's `target_feature` requires.
-    unsafe { gather_slice(net, x, g) }
-}
-
 /// The portable sweep of one task (the fallback without AVX-512).
 pub(super) fn sweep_slices(
     net: &TensionNet,
     input: &SweepInput,
     out: &mut [[f32; 4]],
     first_slice: usize,
-    isa: Isa,
 ) -> SweepStats {
     let mut stats = SweepStats::default();
     let n = net.point_count();
@@ -124,14 +114,8 @@ pub(super) fn sweep_slices(
             chunk.copy_from_slice(&input.x[i0..i0 + chunk.len()]);
             continue;
         }
-        // SAFETY: the net's slot indices are valid (see gather_slice); the CPU features were detected.
-        let acc = unsafe {
-            match isa {
-                #[cfg(target_arch = "x86_64")]
-                Isa::Avx2 => gather_slice_avx2(net, input.x, g),
-                _ => gather_slice(net, input.x, g),
-            }
-        };
+        // SAFETY: the net's slot indices are valid (see gather_slice).
+        let acc = unsafe { gather_slice(net, input.x, g) };
         for (l, o) in chunk.iter_mut().enumerate() {
             let i = g * SLICE + l;
             if i >= n {

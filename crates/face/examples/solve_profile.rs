@@ -1,0 +1,70 @@
+//! How fast one AU change solves on a head: the net's size, then for each AU set the sweeps and
+//! the time of the change from neutral in one increment and in the faces' default four.
+//!
+//! `cargo run --release -p face --example solve_profile -- MESH LANDMARKS [AU,AU,...]`
+//! (default AUs: the ICT-FaceKit reference units), e.g. on the ICT head:
+//! `cargo run --release -p face --example solve_profile -- ../shared/faces/ict-facekit/ict_skin_face_headneck.obj ../shared/faces/ict-facekit/landmarks.json`
+use face::Face;
+use face::rig::{MuscleLayout, RigConfig, RigInput};
+use std::time::Instant;
+
+/// Changes a copy of `face` from neutral to `aus` in `increments` increments: sweeps and ms.
+fn change(face: &Face, aus: &facs::AuSet, increments: u32) -> Result<(Vec<u32>, f64), face::RigError> {
+    let (m, r) = face.status_for(aus);
+    let mut f = face.clone();
+    f.set_increments(increments);
+    let t = Instant::now();
+    let reports = f.apply_status(&m, &r, |_, _| {})?;
+    let ms = t.elapsed().as_secs_f64() * 1e3;
+    Ok((reports.iter().map(|r| r.report.sweeps).collect(), ms))
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let args: Vec<String> = std::env::args().collect();
+    if args.len() < 3 {
+        return Err("usage: solve_profile MESH LANDMARKS [AU,AU,...]".into());
+    }
+    let imported = face::load_head(std::path::Path::new(&args[1]), Some(std::path::Path::new(&args[2])))?;
+    let lm = imported.landmarks.ok_or("the head has no landmarks")?;
+    let face = Face::new(
+        RigInput::new(&imported.mesh, &lm),
+        &MuscleLayout::default_layout()?,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )?;
+    let net = face.solver().net();
+    let free = net.kinds().iter().filter(|k| k.is_free()).count();
+    println!(
+        "net: {} points ({free} free), {} arcs, mean arc {:.3} cm; {} threads",
+        net.point_count(),
+        net.arc_count(),
+        net.mean_rest_len(),
+        rayon::current_num_threads()
+    );
+    let list = args
+        .get(3)
+        .map_or("1E,4E,6E,9E,12E,15E,17E,20E,27E,45E", String::as_str);
+    let (mut one, mut four) = ((0u32, 0.0f64), (0u32, 0.0f64));
+    let mut times = Vec::new();
+    println!("AUs       1 increment: sweeps, ms | 4 increments: sweeps each, ms");
+    for aus in list.split(',') {
+        let set = facs::AuSet::parse(aus.trim())?;
+        let (s1, ms1) = change(&face, &set, 1)?;
+        let (s4, ms4) = change(&face, &set, 4)?;
+        println!("{aus:8} {:5} {ms1:8.1}        | {s4:?} {ms4:7.1}", s1[0]);
+        one = (one.0 + s1[0], one.1 + ms1);
+        four = (four.0 + s4.iter().sum::<u32>(), four.1 + ms4);
+        times.push(ms1);
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "1 increment: {} sweeps, {:.0} ms in all ({:.2} ms a sweep), median {:.0} ms | 4 increments: {} sweeps, {:.0} ms",
+        one.0,
+        one.1,
+        one.1 / f64::from(one.0.max(1)),
+        times[times.len() / 2],
+        four.0,
+        four.1
+    );
+    Ok(())
+}
