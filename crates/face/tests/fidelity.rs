@@ -203,28 +203,27 @@ fn ict_head_every_au_and_combination_folds_smoothly_without_tearing() {
     assert!(sets.len() >= 30, "the ICT face shows {} AUs", sets.len());
     sets.extend(COMBINATIONS.iter().map(|s| s.to_string()));
     let m = Measurer::new(face, Region::first(9409, mesh.positions.len()));
-    assert_quality_bar(&m, &sets, &[]);
+    assert_quality_bar(&m, &sets);
 }
 
 /// The default head at 7,000 vertices (the fidelity tool's default), every AU at E and every
-/// combination: folds at most 0.2 % (worst measured 0.09 %), no arc at its limit, no skin under bone,
-/// 43 and 45 close both eyes, roughness at most 0.1 (worst measured 0.095, 38E) but for the
-/// nostril compressor, held at 0.115 here: 39E (0.103) moves a patch of the nose's side about 1 cm
-/// across, a few rows of the generated grid, up to the dorsum where its pair's insertion meets it,
-/// so the Laplacian of so local a field is large beside its norm.
+/// combination: folds at most 0.2 % (worst measured 0.16 %, 16E), no arc at its limit, no skin under
+/// bone, 43 and 45 close both eyes, roughness at most 0.1 (worst measured 0.096, 38E; the nostril
+/// compressor 39E, which moves a patch of the nose's side about 1 cm across, 0.093 with heads of
+/// 1.7 cm, 0.103 with 1.4 cm).
 #[test]
 fn default_head_every_au_and_combination_folds_smoothly_without_tearing() {
     let m = default_measurer_at(7000);
     let mut sets = single_aus(&default_face_at(2000));
     assert!(sets.len() >= 30, "the default face shows {} AUs", sets.len());
     sets.extend(COMBINATIONS.iter().map(|s| s.to_string()));
-    assert_quality_bar(&m, &sets, &[("39E", 0.115)]);
+    assert_quality_bar(&m, &sets);
 }
 
-/// Issue 9's quality bar on every set: converged, folds at most 0.2 %, roughness at most 0.1 (or the
-/// set's own bound in `rough_bounds`), no arc at its limit, nothing under bone, and 43/45 close both
-/// eyes to under 10 % of the neutral gap. Fails with every set that misses it.
-fn assert_quality_bar(m: &Measurer, sets: &[String], rough_bounds: &[(&str, f32)]) {
+/// Issue 9's quality bar on every set: converged, folds at most 0.2 %, roughness at most 0.1, no arc
+/// at its limit, nothing under bone, and 43/45 close both eyes to under 10 % of the neutral gap.
+/// Fails with every set that misses it.
+fn assert_quality_bar(m: &Measurer, sets: &[String]) {
     let mut failures = Vec::new();
     for aus in sets {
         let set = AuSet::parse(aus).expect("notation");
@@ -236,11 +235,7 @@ fn assert_quality_bar(m: &Measurer, sets: &[String], rough_bounds: &[(&str, f32)
         if q.folded_pct > 0.2 {
             failures.push(format!("{aus}: {} % of the measured region folded", q.folded_pct));
         }
-        let rough_max = rough_bounds
-            .iter()
-            .find(|(name, _)| name == aus)
-            .map_or(0.1, |&(_, bound)| bound);
-        if q.roughness > rough_max {
+        if q.roughness > 0.1 {
             failures.push(format!("{aus}: roughness {}", q.roughness));
         }
         if q.arcs_past_limit > 0 || q.under_bone > 0 {
