@@ -10,6 +10,11 @@ use std::time::Instant;
 
 /// Changes a copy of `face` from neutral to `aus` in `increments` increments: sweeps and ms.
 fn change(face: &Face, aus: &facs::AuSet, increments: u32) -> Result<(Vec<u32>, f64), face::RigError> {
+    change_from(face, aus, increments)
+}
+
+/// Changes a copy of `face`, as it is, to `aus` in `increments` increments: sweeps and ms.
+fn change_from(face: &Face, aus: &facs::AuSet, increments: u32) -> Result<(Vec<u32>, f64), face::RigError> {
     let (m, r) = face.status_for(aus);
     let mut f = face.clone();
     f.set_increments(increments);
@@ -45,18 +50,35 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .get(3)
         .map_or("1E,4E,6E,9E,12E,15E,17E,20E,27E,45E", String::as_str);
     let (mut one, mut four) = ((0u32, 0.0f64), (0u32, 0.0f64));
-    let mut times = Vec::new();
-    println!("AUs       1 increment: sweeps, ms | 4 increments: sweeps each, ms");
+    let (mut times, mut steps) = (Vec::new(), Vec::new());
+    println!("AUs       1 increment: sweeps, ms | 4 increments: sweeps each, ms | a slider step D -> E: sweeps, ms");
     for aus in list.split(',') {
         let set = facs::AuSet::parse(aus.trim())?;
         let (s1, ms1) = change(&face, &set, 1)?;
         let (s4, ms4) = change(&face, &set, 4)?;
-        println!("{aus:8} {:5} {ms1:8.1}        | {s4:?} {ms4:7.1}", s1[0]);
+        // A slider step, as an editor poses live: from the pose at D, solved, to E in one increment.
+        let at_d = facs::AuSet::parse(&aus.trim().replace('E', "D"))?;
+        let mut posed = face.clone();
+        let (m, r) = posed.status_for(&at_d);
+        posed.set_increments(1);
+        posed.apply_status(&m, &r, |_, _| {})?;
+        let (sd, msd) = change_from(&posed, &set, 1)?;
+        println!(
+            "{aus:8} {:5} {ms1:8.1}        | {s4:?} {ms4:7.1} | {:5} {msd:6.1}",
+            s1[0], sd[0]
+        );
         one = (one.0 + s1[0], one.1 + ms1);
         four = (four.0 + s4.iter().sum::<u32>(), four.1 + ms4);
         times.push(ms1);
+        steps.push(msd);
     }
     times.sort_by(f64::total_cmp);
+    steps.sort_by(f64::total_cmp);
+    println!(
+        "a slider step D -> E: median {:.0} ms, at most {:.0} ms",
+        steps[steps.len() / 2],
+        steps[steps.len() - 1]
+    );
     println!(
         "1 increment: {} sweeps, {:.0} ms in all ({:.2} ms a sweep), median {:.0} ms | 4 increments: {} sweeps, {:.0} ms",
         one.0,
