@@ -252,7 +252,8 @@ mod tests {
     }
 
     /// A sheet whose every skin row has its own spring law: more laws than the 16 kept in registers.
-    fn many_laws_net() -> TensionNet {
+    /// With `bone_first` its bone points come first, so the last slice is short and all skin.
+    fn many_laws_net(bone_first: bool) -> TensionNet {
         let (nx, ny) = (13, 11);
         let mut b = NetBuilder::new();
         let mut laws = Vec::new();
@@ -266,20 +267,24 @@ mod tests {
             laws.push(b.add_law(SpringLaw::new(0.05 + 0.01 * r as f32, 2.0, 0.5)).unwrap());
         }
         assert!(laws.len() > SLICE);
-        for iy in 0..ny {
-            for ix in 0..nx {
-                b.add_point(glam::Vec3::new(ix as f32 * 0.2, iy as f32 * 0.2, 0.0), PointKind::Skin)
-                    .unwrap();
+        let layer = |b: &mut NetBuilder, z: f32, kind: PointKind| {
+            for iy in 0..ny {
+                for ix in 0..nx {
+                    b.add_point(glam::Vec3::new(ix as f32 * 0.2, iy as f32 * 0.2, z), kind)
+                        .unwrap();
+                }
             }
-        }
-        let bone = b.point_count() as u32;
-        for iy in 0..ny {
-            for ix in 0..nx {
-                b.add_point(glam::Vec3::new(ix as f32 * 0.2, iy as f32 * 0.2, -0.5), PointKind::Bone)
-                    .unwrap();
-            }
-        }
-        let at = |ix: usize, iy: usize| (iy * nx + ix) as u32;
+        };
+        let (skin, bone) = if bone_first {
+            layer(&mut b, -0.5, PointKind::Bone);
+            layer(&mut b, 0.0, PointKind::Skin);
+            ((nx * ny) as u32, 0)
+        } else {
+            layer(&mut b, 0.0, PointKind::Skin);
+            layer(&mut b, -0.5, PointKind::Bone);
+            (0, (nx * ny) as u32)
+        };
+        let at = |ix: usize, iy: usize| skin + (iy * nx + ix) as u32;
         for iy in 0..ny {
             for ix in 0..nx {
                 let p = at(ix, iy);
@@ -289,8 +294,9 @@ mod tests {
                 if iy + 1 < ny {
                     b.add_arc(p, at(ix, iy + 1), laws[(iy + 3) % ny]).unwrap();
                 }
-                b.add_arc(p, bone + p, laws[ny + (ix % 10)]).unwrap();
-                b.set_floor(p, bone + p, glam::Vec3::Z).unwrap();
+                let under = bone + (p - skin);
+                b.add_arc(p, under, laws[ny + (ix % 10)]).unwrap();
+                b.set_floor(p, under, glam::Vec3::Z).unwrap();
             }
         }
         b.build().unwrap()
@@ -302,11 +308,40 @@ mod tests {
         let plain = sheet(&spec).unwrap().net;
         // The same sheet with a shape stiffness on its skin (the register-law path with shape).
         spec.skin = spec.skin.with_shape(0.4);
-        vec![plain, sheet(&spec).unwrap().net, many_laws_net()]
+        vec![
+            plain,
+            sheet(&spec).unwrap().net,
+            many_laws_net(false),
+            many_laws_net(true),
+        ]
     }
 
     fn bits(x: &[[f32; 4]]) -> Vec<u32> {
         x.iter().flat_map(|p| p.map(f32::to_bits)).collect()
+    }
+
+    /// Sweeps every test net with `isa`'s loop and the reference, from small moves to large ones
+    /// (the stretch guard and the floors bite), plain and accelerated: bit for bit the same.
+    fn assert_bit_identical(isa: Isa) {
+        for net in nets() {
+            for (amplitude, force, omega) in [(0.01, 0.01, 1.0), (0.08, 5.0, 1.7), (0.2, 100.0, 1.2)] {
+                let s = state(&net, amplitude, force);
+                let inp = input(&s, omega);
+                let mut want = vec![[0.0; 4]; net.point_count()];
+                let mut got = vec![[0.0; 4]; net.point_count()];
+                let r = reference::sweep(&net, &inp, &mut want);
+                let p = sweep_on(&net, &inp, &mut got, None, isa);
+                assert_eq!(
+                    bits(&got),
+                    bits(&want),
+                    "{isa:?}: positions differ (amplitude {amplitude})"
+                );
+                assert_eq!(p.residual_max.to_bits(), r.residual_max.to_bits());
+                assert_eq!(p.move_max.to_bits(), r.move_max.to_bits());
+                assert_eq!(p.non_finite, r.non_finite);
+                assert!((p.residual_sq - r.residual_sq).abs() <= 1.0e-12 * r.residual_sq);
+            }
+        }
     }
 
     #[test]
@@ -329,22 +364,7 @@ mod tests {
             Isa::Avx512,
             "this CPU has AVX-512F/VL but the sweep chose another loop"
         );
-        for net in nets() {
-            // Small moves, large moves (the stretch guard and the floors bite), plain and accelerated.
-            for (amplitude, force, omega) in [(0.01, 0.01, 1.0), (0.08, 5.0, 1.7), (0.2, 100.0, 1.2)] {
-                let s = state(&net, amplitude, force);
-                let inp = input(&s, omega);
-                let mut want = vec![[0.0; 4]; net.point_count()];
-                let mut got = vec![[0.0; 4]; net.point_count()];
-                let r = reference::sweep(&net, &inp, &mut want);
-                let p = sweep_on(&net, &inp, &mut got, None, Isa::Avx512);
-                assert_eq!(bits(&got), bits(&want), "positions differ (amplitude {amplitude})");
-                assert_eq!(p.residual_max.to_bits(), r.residual_max.to_bits());
-                assert_eq!(p.move_max.to_bits(), r.move_max.to_bits());
-                assert_eq!(p.non_finite, r.non_finite);
-                assert!((p.residual_sq - r.residual_sq).abs() <= 1.0e-12 * r.residual_sq);
-            }
-        }
+        assert_bit_identical(Isa::Avx512);
     }
 
     #[test]
@@ -357,28 +377,13 @@ mod tests {
             eprintln!("skipped: no AVX2 on this CPU, nothing to compare");
             return;
         }
-        // A CPU with AVX2 but not AVX-512 must run this loop.
+        // A CPU with AVX2 must run this loop or the AVX-512 kernel, never the portable one.
         assert_ne!(
             isa(),
             Isa::Portable,
             "this CPU has AVX2 but the sweep chose the portable loop"
         );
-        for net in nets() {
-            // Small moves, large moves (the stretch guard and the floors bite), plain and accelerated.
-            for (amplitude, force, omega) in [(0.01, 0.01, 1.0), (0.08, 5.0, 1.7), (0.2, 100.0, 1.2)] {
-                let s = state(&net, amplitude, force);
-                let inp = input(&s, omega);
-                let mut want = vec![[0.0; 4]; net.point_count()];
-                let mut got = vec![[0.0; 4]; net.point_count()];
-                let r = reference::sweep(&net, &inp, &mut want);
-                let p = sweep_on(&net, &inp, &mut got, None, Isa::Avx2);
-                assert_eq!(bits(&got), bits(&want), "positions differ (amplitude {amplitude})");
-                assert_eq!(p.residual_max.to_bits(), r.residual_max.to_bits());
-                assert_eq!(p.move_max.to_bits(), r.move_max.to_bits());
-                assert_eq!(p.non_finite, r.non_finite);
-                assert!((p.residual_sq - r.residual_sq).abs() <= 1.0e-12 * r.residual_sq);
-            }
-        }
+        assert_bit_identical(Isa::Avx2);
     }
 
     #[test]
