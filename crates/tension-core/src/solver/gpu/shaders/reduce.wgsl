@@ -91,7 +91,7 @@ fn main(@builtin(local_invocation_index) lid: u32) {
         }
     }
     if params.accelerating != 0u && res > RESTART_GROWTH * reduce.control.last_residual {
-        event = true; // restart with a larger spectral radius
+        event = true; // restart the acceleration
     }
     reduce.control.last_residual = res;
     if event {
