@@ -46,6 +46,42 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         net.mean_rest_len(),
         rayon::current_num_threads()
     );
+    if std::env::var_os("ACCURACY").is_some() {
+        let list = args.get(3).map_or("1E,6E,12A,12E,17E,27E", String::as_str);
+        for aus in list.split(',') {
+            let set = facs::AuSet::parse(aus.trim())?;
+            let (m, r) = face.status_for(&set);
+            let mut exact = face.clone();
+            exact.set_solver_config(tension_core::SolverConfig {
+                tolerance: 1e-6,
+                max_sweeps: 20_000,
+                ..*face.solver().config()
+            });
+            exact.set_increments(1);
+            exact.apply_status(&m, &r, |_, _| {})?;
+            let want = exact.skin_positions();
+            let rest = face.skin_positions();
+            let moved = want
+                .iter()
+                .zip(&rest)
+                .map(|(a, b)| (*a - *b).length())
+                .fold(0.0f32, f32::max);
+            let mut f = face.clone();
+            let reps = f.apply_status(&m, &r, |_, _| {})?;
+            let sweeps: u32 = reps.iter().map(|r| r.report.sweeps).sum();
+            let err = f
+                .skin_positions()
+                .iter()
+                .zip(&want)
+                .map(|(a, b)| (*a - *b).length())
+                .fold(0.0f32, f32::max);
+            println!(
+                "{aus:6} moved {moved:.3} cm, 4 increments {sweeps} sweeps, error {:.2} % of it",
+                100.0 * err / moved
+            );
+        }
+        return Ok(());
+    }
     let list = args
         .get(3)
         .map_or("1E,4E,6E,9E,12E,15E,17E,20E,27E,45E", String::as_str);

@@ -251,6 +251,11 @@ pub struct Solver {
     glides: Vec<Glide>,
     applied: Vec<(u32, Vec3)>,
     forced: Vec<u32>,
+    /// The spectral radius the last solves raised the configured one to (the net's smooth modes),
+    /// which the next solve of this net starts from: an increment of a change is then accelerated
+    /// from its first sweeps, which on the ICT rig leaves its skin 2-9x closer to the equilibrium
+    /// for about a tenth more sweeps (see the README's performance notes).
+    pub(crate) learned_rho: Option<f32>,
     pool: Option<std::sync::Arc<rayon::ThreadPool>>,
     #[cfg(feature = "gpu")]
     gpu: gpu::GpuSlot,
@@ -280,6 +285,7 @@ impl Solver {
             glides,
             applied: Vec::new(),
             forced: Vec::new(),
+            learned_rho: None,
             net,
             config,
             pool: None,
@@ -686,7 +692,7 @@ impl Solver {
             #[cfg(not(feature = "gpu"))]
             return Err(GpuError::NotBuilt.into());
         }
-        let mut schedule = Schedule::new(&self.config, self.net.mean_rest_len);
+        let mut schedule = Schedule::new(&self.config, self.net.mean_rest_len).with_learned_rho(self.learned_rho);
         self.prev.copy_from_slice(&self.x);
         let mut report = SolveReport {
             converged: false,
@@ -702,7 +708,11 @@ impl Solver {
                 residual_sq: stats.residual_sq,
                 move_max: stats.move_max,
             };
-            match schedule.observe(sweep, observed, accelerating, &mut report) {
+            let step = schedule.observe(sweep, observed, accelerating, &mut report);
+            if let Some(rho) = schedule.learned_rho(&self.config) {
+                self.learned_rho = Some(rho);
+            }
+            match step {
                 Step::Continue => {}
                 Step::ResetPrev => self.prev.copy_from_slice(&self.x),
                 Step::Converged => return Ok(report),

@@ -123,6 +123,26 @@ impl Schedule {
         }
     }
 
+    /// Starts from the spectral radius an earlier solve of the same net raised its own to (see
+    /// [`ADAPT_WINDOW`]), where that is larger than the configured one.
+    pub(crate) fn with_learned_rho(mut self, learned: Option<f32>) -> Self {
+        if let (Some(rho), Some(l)) = (self.rho, learned)
+            && !self.auto_rho
+            && l > rho
+        {
+            self.rho = Some(l);
+        }
+        self
+    }
+
+    /// The spectral radius this solve raised its configured one to, if it did.
+    pub(crate) fn learned_rho(&self, config: &SolverConfig) -> Option<f32> {
+        match (config.acceleration, self.rho) {
+            (Acceleration::Chebyshev { rho: Some(start), .. }, Some(now)) if now > start => Some(now),
+            _ => None,
+        }
+    }
+
     /// The weight of the next sweep and whether it is accelerated.
     pub(crate) fn plan(&mut self) -> (f32, bool) {
         let accelerating = self.since_restart >= self.delay && self.rho.is_some() && self.since_best < STALL_SWEEPS;
@@ -330,6 +350,23 @@ mod tests {
         assert!(rho > 0.995 && rho <= 0.999, "radius {rho}");
         // A mode inside the radius decays as promised: the radius stays.
         assert_eq!(mode(0.95, 400), Some(0.99));
+    }
+
+    #[test]
+    fn a_solve_starts_from_the_radius_an_earlier_one_learned_never_below_the_configured() {
+        let config = SolverConfig::default();
+        let learned = Schedule::new(&config, 1.0).with_learned_rho(Some(0.998));
+        assert_eq!(learned.rho, Some(0.998));
+        assert_eq!(learned.learned_rho(&config), Some(0.998));
+        let lower = Schedule::new(&config, 1.0).with_learned_rho(Some(0.95));
+        assert_eq!(lower.rho, Some(0.99));
+        assert_eq!(lower.learned_rho(&config), None);
+        // An estimated radius (rho: None) is the solve's own.
+        let auto = SolverConfig {
+            acceleration: Acceleration::Chebyshev { rho: None, delay: 10 },
+            ..config
+        };
+        assert_eq!(Schedule::new(&auto, 1.0).with_learned_rho(Some(0.998)).rho, None);
     }
 
     #[test]

@@ -125,7 +125,7 @@ fn solve_on(solver: &mut Solver, b: &mut NetBuffers, max_sweeps: u32) -> Result<
         residual: f32::INFINITY,
         largest_move_cm: 0.0,
     };
-    let mut sched = Schedule::new(&solver.config, solver.net.mean_rest_len);
+    let mut sched = Schedule::new(&solver.config, solver.net.mean_rest_len).with_learned_rho(solver.learned_rho);
     let mut encoder = b.gpu.shared.device.create_command_encoder(&Default::default());
     // As on the CPU, a solve starts with prev = x.
     b.sync(solver, false, &mut encoder);
@@ -179,7 +179,11 @@ fn solve_on(solver: &mut Solver, b: &mut NetBuffers, max_sweeps: u32) -> Result<
         for k in 0..ran {
             b.roles = rotate(b.roles);
             let (_, acc) = sched.plan();
-            match sched.observe(sweep + k as u32, observed(&header.stats[k]), acc, &mut report) {
+            let step = sched.observe(sweep + k as u32, observed(&header.stats[k]), acc, &mut report);
+            if let Some(rho) = sched.learned_rho(&solver.config) {
+                solver.learned_rho = Some(rho);
+            }
+            match step {
                 Step::Continue => {}
                 Step::ResetPrev => reset_prev = true,
                 Step::Converged => return Ok(report),
