@@ -2,7 +2,9 @@
 //! the time of the change from neutral in one increment and in the faces' default four.
 //!
 //! `cargo run --release -p face --example solve_profile -- MESH LANDMARKS [AU,AU,...]`
-//! (default AUs: the ICT-FaceKit reference units), e.g. on the ICT head:
+//! (default AUs: the ICT-FaceKit reference units). With `ACCURACY=1` it measures instead how far
+//! the faces' default four increments leave each change from its equilibrium (the change solved in
+//! one increment to 1e-6 of the mean arc), as a share of the largest displacement. On the ICT head:
 //! `cargo run --release -p face --example solve_profile -- ../shared/faces/ict-facekit/ict_skin_face_headneck.obj ../shared/faces/ict-facekit/landmarks.json`
 use face::Face;
 use face::rig::{MuscleLayout, RigConfig, RigInput};
