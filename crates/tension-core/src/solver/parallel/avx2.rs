@@ -1,7 +1,7 @@
 //! The AVX2 sweep: each slice of 16 points as two halves of 8 lanes, gathered and advanced in the
-//! reference's formulas and order, so that the sweep is bit-identical to [`reference::sweep`] (no
+//! reference's formulas and order, so that the sweep is bit-identical to [`crate::solver::reference::sweep`] (no
 //! fused multiply-adds, exact divisions and square roots; the stretch guard, rare, runs
-//! [`reference::guard_step`] lane by lane). It is the fast loop on x86-64 CPUs without AVX-512
+//! [`crate::solver::reference::guard_step`] lane by lane). It is the fast loop on x86-64 CPUs without AVX-512
 //! (such as AMD Zen 2 and 3).
 //!
 //! The neighbours' positions and the slots' spring laws are both 16-byte records; eight of them are
@@ -13,10 +13,9 @@
 //! exist in full (`slice_base[g + 1] - slice_base[g]` is a multiple of 16).
 
 use crate::net::{NO_FLOOR, SLICE, TensionNet};
-use crate::solver::{SweepInput, SweepStats, reference};
+use crate::solver::{SweepInput, SweepStats};
 use crate::spring::LIMIT_GUARD;
 use core::arch::x86_64::*;
-use glam::Vec3;
 
 /// Half a slice: the lanes of one AVX2 vector.
 const HALF: usize = SLICE / 2;
@@ -66,7 +65,7 @@ struct Sums {
     slack: __m256,
 }
 
-/// The gather of one half slice, as [`reference::gather`] does: the points `own` (8 lanes, `degree`
+/// The gather of one half slice, as [`crate::solver::reference::gather`] does: the points `own` (8 lanes, `degree`
 /// arcs each, 0 for padding lanes), whose slots start `lane0` lanes into each column of slice `g`.
 /// Each point's force starts at its external force `ext` (and its spring sum at the fibers' spring
 /// constant, the fourth component), then the arcs are added in row order. `SHAPE`: some law has a
@@ -186,9 +185,7 @@ pub(super) unsafe fn sweep_task<const SHAPE: bool>(
     for (k, chunk) in out.chunks_mut(SLICE).enumerate() {
         let g = first_slice + k;
         let i0 = g * SLICE;
-        if net.kinds[i0..i0 + chunk.len()].iter().all(|k| !k.is_free()) {
-            // Bone only: nothing to gather.
-            chunk.copy_from_slice(&input.x[i0..i0 + chunk.len()]);
+        if super::copy_if_bone_only(net, input, chunk, i0) {
             continue;
         }
         for h in 0..2 {
@@ -240,7 +237,7 @@ struct Acc {
     non_finite: Option<u32>,
 }
 
-/// [`reference::advance`] and [`crate::solver::SweepStats::record`] for the 8 points `own` (the
+/// [`crate::solver::reference::advance`] and [`crate::solver::SweepStats::record`] for the 8 points `own` (the
 /// lanes `free` marks), from their gathered sums, writing their new positions to `out` (one
 /// record per lane that is a point).
 ///
@@ -343,13 +340,13 @@ unsafe fn advance(
             _mm256_storeu_ps(by.as_mut_ptr(), sy);
             _mm256_storeu_ps(bz.as_mut_ptr(), sz);
         }
-        let mut lanes = guarded as u32;
-        while lanes != 0 {
-            let l = lanes.trailing_zeros() as usize;
-            lanes &= lanes - 1;
-            let step = reference::guard_step(net, input.x, own[l] as usize, Vec3::new(bx[l], by[l], bz[l]));
-            (bx[l], by[l], bz[l]) = (step.x, step.y, step.z);
-        }
+        super::guard_lanes(
+            net,
+            input.x,
+            guarded as u32,
+            |l| own[l] as usize,
+            (&mut bx, &mut by, &mut bz),
+        );
         // SAFETY: each array holds 8 floats.
         unsafe {
             sx = _mm256_loadu_ps(bx.as_ptr());

@@ -9,10 +9,9 @@
 //! (the gather offsets). Bone-floor anchors come with the input and are checked here before use.
 
 use crate::net::{FloorRecord, NO_FLOOR, PointKind, SLICE, TensionNet};
-use crate::solver::{SweepInput, SweepStats, reference};
+use crate::solver::{SweepInput, SweepStats};
 use crate::spring::LIMIT_GUARD;
 use core::arch::x86_64::*;
-use glam::Vec3;
 
 /// After a 4x4-block transpose of 16 records, lane `m` holds point `4 (m % 4) + m / 4`: permuting by
 /// this table (its own inverse) restores point order, and applies the same shuffle before a store.
@@ -505,13 +504,13 @@ unsafe fn slice<const LAW_REGS: bool, const SHAPE: bool>(
             _mm512_storeu_ps(ay_.as_mut_ptr(), sy);
             _mm512_storeu_ps(az_.as_mut_ptr(), sz);
         }
-        let mut lanes = guarded;
-        while lanes != 0 {
-            let l = lanes.trailing_zeros() as usize;
-            lanes &= lanes - 1;
-            let step = reference::guard_step(net, input.x, g * SLICE + l, Vec3::new(ax_[l], ay_[l], az_[l]));
-            (ax_[l], ay_[l], az_[l]) = (step.x, step.y, step.z);
-        }
+        super::guard_lanes(
+            net,
+            input.x,
+            u32::from(guarded),
+            |l| g * SLICE + l,
+            (&mut ax_, &mut ay_, &mut az_),
+        );
         // SAFETY: each array holds 16 floats.
         unsafe {
             sx = _mm512_loadu_ps(ax_.as_ptr());

@@ -165,6 +165,34 @@ fn sweep_task(net: &TensionNet, input: &SweepInput, out: &mut [[f32; 4]], first_
     }
 }
 
+/// Copies a slice of bone points (from `i0`) unchanged: they have nothing to gather. Returns whether
+/// the slice was all bone (the shared first step of every sweep loop).
+fn copy_if_bone_only(net: &TensionNet, input: &SweepInput, chunk: &mut [[f32; 4]], i0: usize) -> bool {
+    let bone = net.kinds[i0..i0 + chunk.len()].iter().all(|k| !k.is_free());
+    if bone {
+        chunk.copy_from_slice(&input.x[i0..i0 + chunk.len()]);
+    }
+    bone
+}
+
+/// The stretch guard, rare, lane by lane for the SIMD loops: each lane set in `lanes` (point
+/// `point(lane)`) has its step `(sx, sy, sz)[lane]` cut by [`reference::guard_step`].
+#[cfg(target_arch = "x86_64")]
+fn guard_lanes(
+    net: &TensionNet,
+    x: &[[f32; 4]],
+    mut lanes: u32,
+    point: impl Fn(usize) -> usize,
+    (sx, sy, sz): (&mut [f32], &mut [f32], &mut [f32]),
+) {
+    while lanes != 0 {
+        let l = lanes.trailing_zeros() as usize;
+        lanes &= lanes - 1;
+        let step = crate::solver::reference::guard_step(net, x, point(l), glam::Vec3::new(sx[l], sy[l], sz[l]));
+        (sx[l], sy[l], sz[l]) = (step.x, step.y, step.z);
+    }
+}
+
 mod portable;
 
 // The AVX2 sweep (x86-64 without AVX-512).

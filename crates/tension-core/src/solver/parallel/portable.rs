@@ -109,9 +109,7 @@ pub(super) fn sweep_slices(
     for (k, chunk) in out.chunks_mut(SLICE).enumerate() {
         let g = first_slice + k;
         let i0 = g * SLICE;
-        if net.kinds[i0..i0 + chunk.len()].iter().all(|k| !k.is_free()) {
-            // Bone only: nothing to gather.
-            chunk.copy_from_slice(&input.x[i0..i0 + chunk.len()]);
+        if super::copy_if_bone_only(net, input, chunk, i0) {
             continue;
         }
         // SAFETY: the net's slot indices are valid (see gather_slice).
