@@ -16,9 +16,13 @@ fn json_rows(path: &Path) -> Vec<serde_json::Value> {
 fn fidelity_measures_the_default_head_and_writes_json() {
     let dir = tempfile::tempdir().expect("temp dir");
     let json = dir.path().join("m.json");
+    // The posed heads go to a folder that does not exist yet: fidelity makes it.
+    let objs = dir.path().join("posed").join("heads");
     let out = Command::new(env!("CARGO_BIN_EXE_fidelity"))
         .args(["--aus", "12E,45E", "--resolution", "2000", "--json"])
         .arg(&json)
+        .arg("--obj-dir")
+        .arg(&objs)
         .output()
         .expect("run fidelity");
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -33,6 +37,10 @@ fn fidelity_measures_the_default_head_and_writes_json() {
     );
     let rows = json_rows(&json);
     assert_eq!(rows.len(), 2);
+    for name in ["12E.obj", "45E.obj"] {
+        let posed = face::load_obj(&objs.join(name)).expect("fidelity wrote the posed head");
+        assert!(posed.triangles.len() > 1000, "{name}: a whole head");
+    }
     let smile = &rows[0]["quality"];
     assert!(
         smile["max_displacement_cm"].as_f64().unwrap_or(0.0) > 0.1,

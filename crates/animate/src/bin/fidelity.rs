@@ -154,6 +154,9 @@ fn run(args: &Args) -> Result<()> {
             .collect::<Result<_>>()?,
     };
     let measurer = Measurer::new(face, region);
+    if let Some(dir) = &args.obj_dir {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating the folder {}", dir.display()))?;
+    }
     println!(
         "{:<16} {:>7} {:>6} {:>7} {:>5} {:>5} {:>11} {:>8} {:>6} {:>6} {:>6}",
         "AUs", "fold%", "rough", "strain", "limit", "under", "eye gap R/L", "solve ms", "sweeps", "cos", "amp"
