@@ -119,12 +119,14 @@ fn load(model: &'static str, bytes: &[u8]) -> Result<std::sync::Arc<Plan>, Visio
         .map_err(err)
 }
 
+/// Runs `plan` on a `side`-square RGB `input` and reads back its two outputs, of `sizes` values.
 fn run(
     model: &'static str,
     plan: &std::sync::Arc<Plan>,
     input: &[f32],
     side: usize,
-) -> Result<TVec<TValue>, VisionError> {
+    sizes: [usize; 2],
+) -> Result<[Vec<f32>; 2], VisionError> {
     let expected = side * side * 3;
     if input.len() != expected {
         return Err(VisionError::InputSize {
@@ -141,27 +143,22 @@ fn run(
             value,
         });
     }
-    let err = |e: TractError| VisionError::Model {
-        model,
-        reason: format!("{e:#}"),
-    };
+    let bad = |reason: String| VisionError::Model { model, reason };
+    let err = |e: TractError| bad(format!("{e:#}"));
     let tensor = Tensor::from_shape(&[1, side, side, 3], input).map_err(err)?;
-    plan.run(tvec!(tensor.into())).map_err(err)
-}
-
-fn values(model: &'static str, out: &TValue, expected: usize) -> Result<Vec<f32>, VisionError> {
-    let view = out.to_plain_array_view::<f32>().map_err(|e| VisionError::Model {
-        model,
-        reason: format!("{e:#}"),
-    })?;
-    let v: Vec<f32> = view.iter().copied().collect();
-    if v.len() != expected {
-        return Err(VisionError::Model {
-            model,
-            reason: format!("an output of {} values, expected {expected}", v.len()),
-        });
-    }
-    Ok(v)
+    let out = plan.run(tvec!(tensor.into())).map_err(err)?;
+    let [first, second] = &out[..] else {
+        return Err(bad(format!("{} outputs, expected 2", out.len())));
+    };
+    let read = |o: &TValue, n: usize| -> Result<Vec<f32>, VisionError> {
+        let v: Vec<f32> = o.to_plain_array_view::<f32>().map_err(err)?.iter().copied().collect();
+        if v.len() == n {
+            Ok(v)
+        } else {
+            Err(bad(format!("an output of {} values, expected {n}", v.len())))
+        }
+    };
+    Ok([read(first, sizes[0])?, read(second, sizes[1])?])
 }
 
 impl FaceModels {
@@ -176,16 +173,13 @@ impl FaceModels {
     /// Runs the detector on a [`DETECTOR_SIDE`]-square RGB image, row by row, three values a pixel,
     /// scaled to [-1, 1] as MediaPipe feeds it.
     pub fn detect(&self, rgb: &[f32]) -> Result<RawDetections, VisionError> {
-        const MODEL: &str = "face detector";
-        let out = run(MODEL, &self.detector, rgb, DETECTOR_SIDE)?;
-        let [reg, cls] = &out[..] else {
-            return Err(VisionError::Model {
-                model: MODEL,
-                reason: format!("{} outputs, expected 2", out.len()),
-            });
-        };
-        let reg = values(MODEL, reg, ANCHORS * 16)?;
-        let scores = values(MODEL, cls, ANCHORS)?;
+        let [reg, scores] = run(
+            "face detector",
+            &self.detector,
+            rgb,
+            DETECTOR_SIDE,
+            [ANCHORS * 16, ANCHORS],
+        )?;
         let regressors = reg
             .chunks_exact(16)
             .map(|c| {
@@ -200,19 +194,10 @@ impl FaceModels {
     /// Runs the face mesh on a [`MESH_SIDE`]-square RGB crop of a face, row by row, three values a
     /// pixel, scaled to [0, 1] as MediaPipe feeds it.
     pub fn mesh(&self, rgb: &[f32]) -> Result<RawMesh, VisionError> {
-        const MODEL: &str = "face mesh";
-        let out = run(MODEL, &self.mesh, rgb, MESH_SIDE)?;
-        let [pts, score] = &out[..] else {
-            return Err(VisionError::Model {
-                model: MODEL,
-                reason: format!("{} outputs, expected 2", out.len()),
-            });
-        };
-        let pts = values(MODEL, pts, MESH_POINTS * 3)?;
-        let score = values(MODEL, score, 1)?[0];
+        let [pts, score] = run("face mesh", &self.mesh, rgb, MESH_SIDE, [MESH_POINTS * 3, 1])?;
         Ok(RawMesh {
             points: pts.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
-            score,
+            score: score[0],
         })
     }
 }
