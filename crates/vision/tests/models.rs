@@ -81,3 +81,53 @@ fn bad_input_is_a_typed_error() {
     let message = models.detect(&[0.0; 10]).expect_err("short").to_string();
     assert!(message.contains("128 x 128"), "{message}");
 }
+
+#[test]
+fn anchors_are_the_detectors_grid() {
+    let a = vision::anchors();
+    assert_eq!(a.len(), ANCHORS);
+    // The first two share the top-left cell of the 16 x 16 grid; the last six the bottom-right
+    // cell of the 8 x 8 grid.
+    assert_eq!(a[0], [0.5 / 16.0, 0.5 / 16.0]);
+    assert_eq!(a[1], a[0]);
+    assert_eq!(a[ANCHORS - 1], [7.5 / 8.0, 7.5 / 8.0]);
+    assert!(a.iter().all(|c| c.iter().all(|v| (0.0..1.0).contains(v))));
+}
+
+/// The astronaut photograph (`tools/fetch_test_images.py`), 512 x 512, scaled to `side` as RGB.
+fn astronaut(side: u32) -> Vec<u8> {
+    let path = format!("{}/tests/data/astronaut.png", env!("CARGO_MANIFEST_DIR"));
+    let img = image::open(&path).unwrap_or_else(|e| panic!("{path}: {e}")).to_rgb8();
+    image::imageops::resize(&img, side, side, image::imageops::FilterType::Triangle).into_raw()
+}
+
+#[test]
+fn the_detector_finds_the_astronauts_face() {
+    let models = FaceModels::load().expect("the bundled models load");
+    let rgb: Vec<f32> = astronaut(DETECTOR_SIDE as u32)
+        .iter()
+        .map(|&c| f32::from(c) / 127.5 - 1.0)
+        .collect();
+    let faces = models.detect(&rgb).expect("detector runs").faces(0.5);
+    assert_eq!(faces.len(), 1, "one face: {faces:?}");
+    let face = faces[0];
+    assert!(face.score > 0.8, "a clear face: {}", face.score);
+    // Checked by hand on the 512 x 512 photograph (pixels): the subject's right eye, left eye,
+    // nose tip and mouth centre.
+    let by_hand = [[203.0, 101.0], [247.0, 108.0], [222.0, 125.0], [219.0, 146.0]];
+    for (k, want) in by_hand.iter().enumerate() {
+        let got = face.keypoints[k].map(|v| v * 512.0);
+        let off = ((got[0] - want[0]).powi(2) + (got[1] - want[1]).powi(2)).sqrt();
+        assert!(off < 8.0, "keypoint {k} at {got:?}, by hand {want:?}: {off:.1} px off");
+        for (axis, v) in want.iter().enumerate() {
+            let (lo, hi) = (
+                face.centre[axis] - 0.5 * face.size[axis],
+                face.centre[axis] + 0.5 * face.size[axis],
+            );
+            assert!(
+                (lo * 512.0..hi * 512.0).contains(v),
+                "keypoint {k} inside the box {face:?}"
+            );
+        }
+    }
+}
