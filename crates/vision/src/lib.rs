@@ -10,8 +10,10 @@
 //! This layer runs the networks, hands back their raw outputs (per anchor, per landmark), and
 //! decodes the detector's: its anchors, each face's box and six keypoints, the boxes of one face
 //! merged ([`RawDetections::faces`]; on NASA's astronaut portrait it finds the one face with its
-//! eyes, nose and mouth within 8 pixels of where a person marks them). The rotated crop, tracking
-//! and the mapping to the 68 iBUG landmarks build on it.
+//! eyes, nose and mouth within 8 pixels of where a person marks them), and takes the face mesh's
+//! upright crop round a face ([`FaceCrop`]) and its 468 landmarks back into the image (the eye and
+//! mouth corners of the same portrait within 5 pixels of hand-marked ones). Tracking from the last
+//! frame and the mapping to the 68 iBUG landmarks build on it.
 //!
 //! ```
 //! let models = vision::FaceModels::load()?;
@@ -190,6 +192,98 @@ impl RawDetections {
             faces.push(merged);
         }
         faces
+    }
+}
+
+/// How much larger than the detector's box the face mesh's crop is (MediaPipe's 1.5).
+pub const MESH_CROP_SCALE: f32 = 1.5;
+
+/// The square, rotated crop of an image that the face mesh reads: centred on a face, upright
+/// (turned so that the eyes are level), in the image's pixels (x right, y down).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FaceCrop {
+    /// Centre, pixels.
+    pub centre: [f32; 2],
+    /// Side, pixels.
+    pub side: f32,
+    /// How far the face is turned clockwise in the image, radians (the crop turns with it).
+    pub angle: f32,
+}
+
+impl FaceCrop {
+    /// The crop round `face` (a [`Detection`] of an image `width` x `height` pixels): its box made
+    /// square on its longer side and [`MESH_CROP_SCALE`] times larger, turned by the line from
+    /// the subject's right eye to the left.
+    pub fn around(face: &Detection, width: u32, height: u32) -> FaceCrop {
+        let (w, h) = (width as f32, height as f32);
+        let [r, l] = [face.keypoints[0], face.keypoints[1]];
+        let angle = ((l[1] - r[1]) * h).atan2((l[0] - r[0]) * w);
+        FaceCrop {
+            centre: [face.centre[0] * w, face.centre[1] * h],
+            side: MESH_CROP_SCALE * (face.size[0] * w).max(face.size[1] * h),
+            angle,
+        }
+    }
+
+    /// The image point of crop coordinates `(u, v)` in [0, 1] (u along the crop's top edge).
+    pub fn to_image(&self, u: f32, v: f32) -> [f32; 2] {
+        let (sin, cos) = self.angle.sin_cos();
+        let (a, b) = ((u - 0.5) * self.side, (v - 0.5) * self.side);
+        [self.centre[0] + a * cos - b * sin, self.centre[1] + a * sin + b * cos]
+    }
+
+    /// Samples the crop from an RGB image (`width` x `height`, three bytes a pixel, rows top to
+    /// bottom) as the face mesh reads it: [`MESH_SIDE`] square, bilinear, scaled to [0, 1];
+    /// outside the image it is black.
+    pub fn sample(&self, rgb: &[u8], width: u32, height: u32) -> Result<Vec<f32>, VisionError> {
+        let (w, h) = (width as usize, height as usize);
+        if rgb.len() != w * h * 3 {
+            return Err(VisionError::InputSize {
+                what: "image to crop",
+                got: rgb.len(),
+                expected: w * h * 3,
+                side: w,
+            });
+        }
+        let texel = |x: isize, y: isize, c: usize| -> f32 {
+            if x < 0 || y < 0 || x as usize >= w || y as usize >= h {
+                0.0
+            } else {
+                f32::from(rgb[(y as usize * w + x as usize) * 3 + c]) / 255.0
+            }
+        };
+        let mut out = Vec::with_capacity(MESH_SIDE * MESH_SIDE * 3);
+        for j in 0..MESH_SIDE {
+            for i in 0..MESH_SIDE {
+                let side = MESH_SIDE as f32;
+                let [x, y] = self.to_image((i as f32 + 0.5) / side, (j as f32 + 0.5) / side);
+                // Pixel centres sit at half-integers.
+                let (fx, fy) = (x - 0.5, y - 0.5);
+                let (x0, y0) = (fx.floor(), fy.floor());
+                let (tx, ty) = (fx - x0, fy - y0);
+                let (x0, y0) = (x0 as isize, y0 as isize);
+                for c in 0..3 {
+                    let top = texel(x0, y0, c) * (1.0 - tx) + texel(x0 + 1, y0, c) * tx;
+                    let bottom = texel(x0, y0 + 1, c) * (1.0 - tx) + texel(x0 + 1, y0 + 1, c) * tx;
+                    out.push(top * (1.0 - ty) + bottom * ty);
+                }
+            }
+        }
+        Ok(out)
+    }
+}
+
+impl RawMesh {
+    /// The landmarks in the pixels of the image `crop` was taken from (x, y; z scaled as x).
+    pub fn in_image(&self, crop: &FaceCrop) -> Vec<[f32; 3]> {
+        let side = MESH_SIDE as f32;
+        self.points
+            .iter()
+            .map(|p| {
+                let [x, y] = crop.to_image(p[0] / side, p[1] / side);
+                [x, y, p[2] / side * crop.side]
+            })
+            .collect()
     }
 }
 

@@ -131,3 +131,35 @@ fn the_detector_finds_the_astronauts_face() {
         }
     }
 }
+
+#[test]
+fn the_face_mesh_finds_the_astronauts_features() {
+    let models = FaceModels::load().expect("the bundled models load");
+    let rgb: Vec<f32> = astronaut(DETECTOR_SIDE as u32)
+        .iter()
+        .map(|&c| f32::from(c) / 127.5 - 1.0)
+        .collect();
+    let face = models.detect(&rgb).expect("detector runs").faces(0.5)[0];
+    let crop = vision::FaceCrop::around(&face, 512, 512);
+    let full = astronaut(512);
+    let mesh = models
+        .mesh(&crop.sample(&full, 512, 512).expect("crop"))
+        .expect("face mesh runs");
+    assert!(mesh.score > 0.0, "the mesh sees a face: logit {}", mesh.score);
+    let pts = mesh.in_image(&crop);
+    // Checked by hand on the 512 x 512 photograph (pixels): the corners of the subject's right eye
+    // (outer, inner), of the left eye (inner, outer), and of the mouth (right, left).
+    let by_hand = [
+        (33, [195.0, 101.0]),
+        (133, [214.0, 104.0]),
+        (362, [237.0, 105.0]),
+        (263, [257.0, 104.0]),
+        (61, [202.0, 139.0]),
+        (291, [246.0, 143.0]),
+    ];
+    for (k, want) in by_hand {
+        let got = pts[k];
+        let off = ((got[0] - want[0]).powi(2) + (got[1] - want[1]).powi(2)).sqrt();
+        assert!(off < 5.0, "landmark {k} at {got:?}, by hand {want:?}: {off:.1} px off");
+    }
+}
