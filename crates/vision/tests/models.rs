@@ -163,3 +163,79 @@ fn the_face_mesh_finds_the_astronauts_features() {
         assert!(off < 5.0, "landmark {k} at {got:?}, by hand {want:?}: {off:.1} px off");
     }
 }
+
+/// `rgb` (`side` square) turned by `angle` radians about its centre (clockwise on screen),
+/// bilinear, black outside; and where a point of the original lands.
+fn turned(rgb: &[u8], side: u32, angle: f32) -> (Vec<u8>, impl Fn([f32; 2]) -> [f32; 2] + use<>) {
+    let n = side as usize;
+    let c = side as f32 / 2.0;
+    let (sin, cos) = angle.sin_cos();
+    let at = |x: isize, y: isize, k: usize| -> f32 {
+        if x < 0 || y < 0 || x as usize >= n || y as usize >= n {
+            0.0
+        } else {
+            f32::from(rgb[(y as usize * n + x as usize) * 3 + k])
+        }
+    };
+    let mut out = vec![0u8; n * n * 3];
+    for y in 0..n {
+        for x in 0..n {
+            // The source of output pixel (x, y): turned back by the angle.
+            let (dx, dy) = (x as f32 + 0.5 - c, y as f32 + 0.5 - c);
+            let (sx, sy) = (c + dx * cos + dy * sin - 0.5, c - dx * sin + dy * cos - 0.5);
+            let (x0, y0) = (sx.floor(), sy.floor());
+            let (tx, ty) = (sx - x0, sy - y0);
+            let (x0, y0) = (x0 as isize, y0 as isize);
+            for k in 0..3 {
+                let top = at(x0, y0, k) * (1.0 - tx) + at(x0 + 1, y0, k) * tx;
+                let bottom = at(x0, y0 + 1, k) * (1.0 - tx) + at(x0 + 1, y0 + 1, k) * tx;
+                out[(y * n + x) * 3 + k] = (top * (1.0 - ty) + bottom * ty).round() as u8;
+            }
+        }
+    }
+    let to = move |p: [f32; 2]| {
+        let (dx, dy) = (p[0] - c, p[1] - c);
+        [c + dx * cos - dy * sin, c + dx * sin + dy * cos]
+    };
+    (out, to)
+}
+
+#[test]
+fn the_crop_follows_a_turned_head() {
+    let models = FaceModels::load().expect("the bundled models load");
+    let (full, to) = turned(&astronaut(512), 512, 25f32.to_radians());
+    let small = image::imageops::resize(
+        &image::RgbImage::from_raw(512, 512, full.clone()).expect("image"),
+        DETECTOR_SIDE as u32,
+        DETECTOR_SIDE as u32,
+        image::imageops::FilterType::Triangle,
+    );
+    let rgb: Vec<f32> = small.iter().map(|&c| f32::from(c) / 127.5 - 1.0).collect();
+    let faces = models.detect(&rgb).expect("detector runs").faces(0.5);
+    assert_eq!(faces.len(), 1, "one face: {faces:?}");
+    let crop = vision::FaceCrop::around(&faces[0], 512, 512);
+    assert!(
+        (crop.angle.to_degrees() - 25.0).abs() < 6.0,
+        "the crop turns with the head: {} degrees",
+        crop.angle.to_degrees()
+    );
+    let mesh = models
+        .mesh(&crop.sample(&full, 512, 512).expect("crop"))
+        .expect("face mesh runs");
+    let pts = mesh.in_image(&crop);
+    // The hand-marked eye and mouth corners of the upright photograph, turned with it.
+    for (k, upright) in [
+        (33, [195.0, 101.0]),
+        (263, [257.0, 104.0]),
+        (61, [202.0, 139.0]),
+        (291, [246.0, 143.0]),
+    ] {
+        let want = to(upright);
+        let got = pts[k];
+        let off = ((got[0] - want[0]).powi(2) + (got[1] - want[1]).powi(2)).sqrt();
+        assert!(
+            off < 6.0,
+            "landmark {k} at {got:?}, the turned hand mark {want:?}: {off:.1} px off"
+        );
+    }
+}
