@@ -12,13 +12,9 @@ repository, and this script is how they got there.
     python3 tools/fetch_mediapipe_models.py --check    # only verify the files in the repository
 """
 
-import argparse
-import hashlib
 import os
-import subprocess
-import sys
-import tempfile
-import zipfile
+
+from wheel_files import run
 
 VERSION = "0.10.21"
 WHEEL = f"mediapipe-{VERSION}-cp311-cp311-manylinux_2_28_x86_64.whl"
@@ -49,59 +45,5 @@ FILES = [
 OUT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "assets", "models", "mediapipe")
 
 
-def sha256(data: bytes) -> str:
-    return hashlib.sha256(data).hexdigest()
-
-
-def check(data: bytes, name: str, size: int, digest: str) -> None:
-    if len(data) != size or sha256(data) != digest:
-        sys.exit(
-            f"fetch_mediapipe_models: {name}: {len(data)} bytes, sha256 {sha256(data)}; "
-            f"expected {size} bytes, sha256 {digest}"
-        )
-
-
-def verify_repository() -> None:
-    for _, name, size, digest in FILES:
-        path = os.path.join(OUT, name)
-        try:
-            with open(path, "rb") as f:
-                check(f.read(), path, size, digest)
-        except OSError as e:
-            sys.exit(f"fetch_mediapipe_models: {path}: {e.strerror}")
-    print(f"fetch_mediapipe_models: {len(FILES)} files in {os.path.normpath(OUT)} match their pinned hashes")
-
-
-def fetch() -> None:
-    with tempfile.TemporaryDirectory() as tmp:
-        cmd = [
-            sys.executable, "-m", "pip", "download", f"mediapipe=={VERSION}", "--no-deps",
-            "--only-binary=:all:", "--platform", "manylinux_2_28_x86_64", "--python-version", "3.11",
-            "--implementation", "cp", "--abi", "cp311", "-d", tmp, "--quiet",
-        ]
-        subprocess.run(cmd, check=True)
-        wheel = os.path.join(tmp, WHEEL)
-        with open(wheel, "rb") as f:
-            check(f.read(), WHEEL, os.path.getsize(wheel), WHEEL_SHA256)
-        with zipfile.ZipFile(wheel) as z:
-            blobs = [(name, z.read(inner), size, digest) for inner, name, size, digest in FILES]
-    for name, data, size, digest in blobs:
-        check(data, name, size, digest)
-    os.makedirs(OUT, exist_ok=True)
-    for name, data, _, _ in blobs:
-        path = os.path.join(OUT, name)
-        with open(path + ".part", "wb") as f:
-            f.write(data)
-        os.replace(path + ".part", path)
-    verify_repository()
-
-
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--check", action="store_true", help="only verify the files already in the repository")
-    args = parser.parse_args()
-    verify_repository() if args.check else fetch()
-
-
 if __name__ == "__main__":
-    main()
+    run(__doc__, "fetch_mediapipe_models", f"mediapipe=={VERSION}", "manylinux_2_28_x86_64", WHEEL, WHEEL_SHA256, FILES, OUT)
