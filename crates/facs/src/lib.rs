@@ -50,7 +50,8 @@ pub use load::{MAX_TIMELINE_FILE_BYTES, load_timeline, load_timeline_with};
 pub use muscle::{Laterality, Muscle, Side};
 pub use notation::{AuScore, AuSet, MAX_NOTATION_BYTES};
 pub use openface::{
-    MAX_COLUMNS, OPENFACE_INTENSITY_AUS, OPENFACE_PRESENCE_AUS, OpenFaceFrame, OpenFaceRecording, Presence,
+    MAX_COLUMNS, OPENFACE_INTENSITY_AUS, OPENFACE_LANDMARKS, OPENFACE_PRESENCE_AUS, OpenFaceFrame, OpenFaceRecording,
+    Presence,
 };
 pub use rigid::{JAW_DROP_GAPE, LID_CLOSURE, TONGUE_GAPE, rigid_status};
 pub use status::{Channel, MuscleStatus, PerSide, RigidStatus, muscle_status_csv_header};

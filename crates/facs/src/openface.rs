@@ -72,6 +72,9 @@ pub struct OpenFaceFrame {
     pub intensity: BTreeMap<ActionUnit, f32>,
     /// `AUxx_c` values.
     pub presence: BTreeMap<ActionUnit, bool>,
+    /// The 68 landmarks in image pixels (`x_0..x_67`, `y_0..y_67`), or empty where the file has
+    /// none (or not all 136 columns).
+    pub landmarks: Vec<[f32; 2]>,
 }
 
 impl OpenFaceFrame {
@@ -101,6 +104,7 @@ impl OpenFaceFrame {
                 .filter_map(|&n| ActionUnit::new(n))
                 .map(|au| (au, scale.letter(value(au)).is_some()))
                 .collect(),
+            landmarks: Vec::new(),
         }
     }
 
@@ -162,8 +166,13 @@ enum Column {
     Success,
     Intensity(ActionUnit),
     Presence(ActionUnit),
+    /// `x_k` (axis 0) or `y_k` (axis 1) of 2D landmark k.
+    Landmark(usize, usize),
     Other,
 }
+
+/// The landmarks an OpenFace 2 row has (the 68 of the iBUG scheme).
+pub const OPENFACE_LANDMARKS: usize = 68;
 
 fn classify(name: &str) -> Column {
     match name {
@@ -173,6 +182,14 @@ fn classify(name: &str) -> Column {
         "confidence" => return Column::Confidence,
         "success" => return Column::Success,
         _ => {}
+    }
+    for (axis, prefix) in ["x_", "y_"].into_iter().enumerate() {
+        if let Some(k) = name.strip_prefix(prefix).and_then(|d| d.parse::<usize>().ok())
+            && k < OPENFACE_LANDMARKS
+            && !name[2..].starts_with('+')
+        {
+            return Column::Landmark(axis, k);
+        }
     }
     let au = |digits: &str| digits.parse::<u8>().ok().and_then(ActionUnit::new);
     match (name.strip_prefix("AU"), name.len()) {
@@ -233,7 +250,9 @@ fn parse_row(header: &Header, line_no: usize, line: &str) -> Result<OpenFaceFram
         success: true,
         intensity: BTreeMap::new(),
         presence: BTreeMap::new(),
+        landmarks: Vec::new(),
     };
+    let mut xy = [[f32::NAN; 2]; OPENFACE_LANDMARKS];
     for ((column, name), field) in header.columns.iter().zip(&header.names).zip(fields) {
         let bad = |reason| OpenFaceError::BadValue {
             line: line_no,
@@ -267,8 +286,12 @@ fn parse_row(header: &Header, line_no: usize, line: &str) -> Result<OpenFaceFram
                     .presence
                     .insert(*au, flag(field).ok_or_else(|| bad("expected 0 or 1"))?);
             }
+            Column::Landmark(axis, k) => xy[*k][*axis] = number()? as f32,
             Column::Other => {}
         }
+    }
+    if xy.iter().all(|p| p.iter().all(|v| v.is_finite())) {
+        frame.landmarks = xy.to_vec();
     }
     Ok(frame)
 }
@@ -434,10 +457,19 @@ impl OpenFaceRecording {
         timeline
     }
 
-    /// The CSV text: `frame, face_id, timestamp, confidence, success`, then the `_r` and `_c`
-    /// columns, separated by `", "` as OpenFace writes them.
+    /// The CSV text: `frame, face_id, timestamp, confidence, success`, the 68 landmarks
+    /// (`x_0..x_67, y_0..y_67`, where any frame has them; a frame without is written as zeros),
+    /// then the `_r` and `_c` columns, separated by `", "` as OpenFace writes them.
     pub fn to_csv_string(&self) -> String {
         let mut out = String::from("frame, face_id, timestamp, confidence, success");
+        let with_landmarks = self.frames.iter().any(|f| f.landmarks.len() == OPENFACE_LANDMARKS);
+        if with_landmarks {
+            for axis in ["x", "y"] {
+                for k in 0..OPENFACE_LANDMARKS {
+                    let _ = write!(out, ", {axis}_{k}");
+                }
+            }
+        }
         for au in &self.intensity_aus {
             let _ = write!(out, ", {}_r", au.openface_stem());
         }
@@ -455,6 +487,15 @@ impl OpenFaceRecording {
                 f.confidence,
                 u8::from(f.success)
             );
+            if with_landmarks {
+                let has = f.landmarks.len() == OPENFACE_LANDMARKS;
+                for axis in 0..2 {
+                    for k in 0..OPENFACE_LANDMARKS {
+                        let v = if has { f.landmarks[k][axis] } else { 0.0 };
+                        let _ = write!(out, ", {v:.1}");
+                    }
+                }
+            }
             for au in &self.intensity_aus {
                 let _ = write!(out, ", {:.2}", f.intensity.get(au).copied().unwrap_or(0.0));
             }
@@ -699,5 +740,32 @@ mod tests {
         let ignored = rec.to_timeline_with(&scale, Presence::Ignore);
         assert_eq!(gated.sample(0.1, &scale).get(au(12), Laterality::Both), 0.0);
         assert!(ignored.sample(0.1, &scale).get(au(12), Laterality::Both) > 0.4);
+    }
+
+    #[test]
+    fn landmark_columns_are_written_and_read_back() {
+        let scale = IntensityScale::default();
+        let mut aus = AuIntensities::new();
+        aus.set(au(12), Laterality::Both, 0.8);
+        let mut with = OpenFaceFrame::from_intensities(1, 0.0, 0.9, &aus, &scale);
+        with.landmarks = (0..OPENFACE_LANDMARKS)
+            .map(|k| [k as f32 + 0.5, 100.0 - k as f32])
+            .collect();
+        let mut lost = OpenFaceFrame::from_intensities(2, 0.04, 0.0, &AuIntensities::new(), &scale);
+        lost.success = false;
+        let text = OpenFaceRecording::from_frames(vec![with.clone(), lost]).to_csv_string();
+        let header = text.lines().next().expect("a header");
+        assert!(
+            header.contains(", x_0, x_1,") && header.contains(", y_67, AU01_r"),
+            "{header}"
+        );
+        let back = OpenFaceRecording::from_csv_str(&text).expect("reads back");
+        assert_eq!(back.frames[0].landmarks, with.landmarks);
+        assert!(!back.frames[1].success);
+        // A file with only some of the 136 columns has no landmarks, and OpenFace's 3D `X_0`
+        // columns are not 2D landmarks.
+        let partial =
+            OpenFaceRecording::from_csv_str("frame, timestamp, x_0, y_0, X_1\n1, 0.0, 3, 4, 5\n").expect("reads");
+        assert!(partial.frames[0].landmarks.is_empty());
     }
 }

@@ -415,6 +415,17 @@ impl Face {
         Ok(None)
     }
 
+    /// The intensity scale its notation's letters are read with.
+    pub fn intensity_scale(&self) -> &IntensityScale {
+        &self.scale
+    }
+
+    /// The muscle and rigid status continuous AU intensities (0-1 per AU and side) ask for,
+    /// through this face's table.
+    pub fn status_for_intensities(&self, aus: &facs::AuIntensities) -> (MuscleStatus, RigidStatus) {
+        aus.to_status(&self.table)
+    }
+
     /// The muscle and rigid status an AU set asks for, through this face's tables.
     pub fn status_for(&self, aus: &AuSet) -> (MuscleStatus, RigidStatus) {
         aus.to_status(&self.table, &self.scale)
