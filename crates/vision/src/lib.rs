@@ -7,13 +7,13 @@
 //! (`vendor/tract-tflite/PATCHES.md`); on the same input both models agree with LiteRT within
 //! 1.4e-4 (`tests/models.rs`).
 //!
-//! This layer runs the networks, hands back their raw outputs (per anchor, per landmark), and
-//! decodes the detector's: its anchors, each face's box and six keypoints, the boxes of one face
-//! merged ([`RawDetections::faces`]; on NASA's astronaut portrait it finds the one face with its
-//! eyes, nose and mouth within 8 pixels of where a person marks them), and takes the face mesh's
-//! upright crop round a face ([`FaceCrop`]) and its 468 landmarks back into the image (the eye and
-//! mouth corners of the same portrait within 5 pixels of hand-marked ones). Tracking from the last
-//! frame and the mapping to the 68 iBUG landmarks build on it.
+//! On top of the networks: the detector's anchors and merged boxes ([`RawDetections::faces`]),
+//! the face mesh's upright crop ([`FaceCrop`]), a [`Tracker`] that follows a face from frame to
+//! frame, the 68 iBUG landmarks ([`ibug68`]), registration onto the subject's neutral
+//! ([`Similarity`]), the regions and features of a frame ([`Neutral`], [`Features`]), and AU
+//! inference by analysis by synthesis ([`Synthesizer`], [`Basis`]): the rig drawn at each AU and
+//! read by the same face mesh, a frame explained as a sparse non-negative mix of those. The
+//! `recognize` binary (feature `cli`) puts it on the command line.
 //!
 //! ```
 //! let models = vision::FaceModels::load()?;
