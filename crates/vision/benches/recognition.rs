@@ -5,7 +5,8 @@
 //!
 //! `cargo bench -p vision --bench recognition` (needs a Vulkan adapter; lavapipe works).
 //! `EVAL_FRAMES` sets the frames per head (default 40); `TENSION_FACES_DIR` adds the ICT head;
-//! `EVAL_NUISANCE=0` leaves out the head turns, shifts and noise.
+//! `EVAL_NUISANCE=0` leaves out the head turns, shifts and noise; `EVAL_FIT=1` fits the rig to
+//! each head's neutral (`vision::fit_head`) and learns its basis there.
 
 use std::collections::BTreeMap;
 use std::time::Instant;
@@ -128,6 +129,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let neutral_rgb = disturb(&img, 0, 0, 0.0, &mut rng);
         let neutral =
             Neutral::new(&tracker.track(&neutral_rgb, 640, 480)?.ok_or("no neutral face")?.points).ok_or("neutral")?;
+        // `EVAL_FIT=1`: the rig fitted to this head's neutral first, its own basis learned.
+        let fitted;
+        let basis = if std::env::var("EVAL_FIT").is_ok_and(|s| s == "1") {
+            let fit = vision::fit_head(&neutral, &models, 7000, 4, |_, _| {})?;
+            let h = face::generate_head(&fit.params, 7000)?;
+            let f = face::rig::Face::new(
+                face::RigInput::generated(&h),
+                &face::rig::MuscleLayout::default_layout()?,
+                &face::rig::RigConfig::default(),
+                face::rig::Face::default_solver_config(),
+            )?;
+            let mut s = Synthesizer::new(f, FaceAssets::from_generated(&h), models.clone())?;
+            fitted = Basis::learn(&mut s, |_, _| {})?;
+            println!(
+                "{name}: rig fitted (landmark error {:.4} -> {:.4} eye widths)",
+                fit.error[0], fit.error[1]
+            );
+            &fitted
+        } else {
+            &basis
+        };
         let mut head_counts = [0usize; 3];
         for _ in 0..per_head {
             // One to three AUs, intensities A-E, one side or both where the rig has sides.

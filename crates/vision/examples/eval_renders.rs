@@ -111,6 +111,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .sum::<f32>()
             / basis.columns.len() as f32;
         let mut basis = basis.clone();
+        if std::env::var("FIT").is_ok_and(|s| s == "1") {
+            let t = Instant::now();
+            let fit = vision::fit_head(&neutral, &models, 7000, 4, |_, _| {})?;
+            println!(
+                "{name}: head fitted in {:.1} s, {} drawings, landmark error {:.4} -> {:.4} eye widths",
+                t.elapsed().as_secs_f64(),
+                fit.drawings,
+                fit.error[0],
+                fit.error[1]
+            );
+            println!("{:?}", fit.params);
+            let h = face::generate_head(&fit.params, 7000)?;
+            let f = face::rig::Face::new(
+                face::RigInput::generated(&h),
+                &face::rig::MuscleLayout::default_layout()?,
+                &face::rig::RigConfig::default(),
+                face::rig::Face::default_solver_config(),
+            )?;
+            let mut s = Synthesizer::with_config(f, FaceAssets::from_generated(&h), models.clone(), config)?;
+            basis = Basis::learn(&mut s, |_, _| {})?;
+        }
         if let Some(v) = std::env::var("SPARSITY").ok().and_then(|s| s.parse().ok()) {
             basis.sparsity = v;
         }

@@ -1,7 +1,7 @@
 //! What a frame shows against the neutral, region by region: the registered motion of the face
 //! mesh's landmarks, in units of the neutral's eye width.
 
-use crate::{MESH_POINTS, Similarity, ibug68};
+use crate::{MESH_POINTS, Similarity3, ibug68};
 
 /// The predesignated regions of the face, where the camera processor compares a frame with the
 /// neutral (Platt & Badler's "predesignated areas").
@@ -195,22 +195,17 @@ impl Neutral {
             .collect()
     }
 
-    /// A frame's landmarks against this neutral: registered onto it by [`Similarity::register`],
+    /// A frame's landmarks against this neutral: registered onto it by [`Similarity3::register`] (in x, y and depth, so a turn of the head is taken out),
     /// then each landmark's motion (x, y, depth) in eye widths. `None` where the frame's
     /// landmarks cannot be registered.
     pub fn features(&self, frame: &[[f32; 3]]) -> Option<Features> {
-        let sim = Similarity::register(frame, &self.points)?;
+        let sim = Similarity3::register(frame, &self.points)?;
         let counts = FaceRegion::ALL.map(|r| self.regions.iter().filter(|&&g| g == r).count().max(1));
-        let s = sim.scale();
         let mut motion = Vec::with_capacity(MESH_POINTS);
         let mut region_motion = [0.0f32; 11];
         for (i, (p, n)) in frame.iter().zip(&self.points).enumerate() {
-            let q = sim.apply([p[0], p[1]]);
-            let d = [
-                (q[0] - n[0]) / self.eye_width,
-                (q[1] - n[1]) / self.eye_width,
-                (s * p[2] - n[2]) / self.eye_width,
-            ];
+            let q = sim.apply(*p);
+            let d = [0, 1, 2].map(|k| (q[k] - n[k]) / self.eye_width);
             let k = FaceRegion::ALL.iter().position(|&g| g == self.regions[i]).unwrap_or(0);
             region_motion[k] += (d[0] * d[0] + d[1] * d[1]) / counts[k] as f32;
             motion.push(d);
@@ -243,6 +238,7 @@ pub struct Features {
     pub motion: Vec<[f32; 3]>,
     /// Root-mean-square motion in the image plane of each of [`FaceRegion::ALL`], eye widths.
     pub region_motion: [f32; 11],
-    /// The similarity that registered the frame onto the neutral.
-    pub registration: Similarity,
+    /// The similarity (a turn of the head, a shift, a scale) that registered the frame onto the
+    /// neutral.
+    pub registration: Similarity3,
 }

@@ -64,6 +64,11 @@ struct Args {
     #[arg(long, default_value_t = 0.12)]
     threshold: f32,
 
+    /// Fit the generated head's proportions to the subject's neutral landmarks first and learn
+    /// the AUs on that head (about 20 s more)
+    #[arg(long)]
+    fit_head: bool,
+
     /// Vertex count of the default head the AUs are learned on
     #[arg(long, default_value_t = 7000)]
     resolution: usize,
@@ -394,7 +399,32 @@ fn run(args: &Args) -> Result<()> {
     let neutral = Neutral::new(&neutral_points(args, &frames, &models)?)
         .ok_or_else(|| anyhow!("the neutral's landmarks do not make a face"))?;
 
-    let (head, face) = face::rig::default_face(args.resolution).context("the default head")?;
+    let (head, face) = if args.fit_head {
+        let pb = bar(0, "fitting", args.quiet);
+        let fit = vision::fit_head(&neutral, &models, args.resolution, 4, |done, of| {
+            pb.set_length(of as u64);
+            pb.set_position(done as u64);
+        })?;
+        pb.finish_and_clear();
+        if !args.quiet {
+            eprintln!(
+                "head fitted to the neutral: landmarks {:.1} % -> {:.1} % of the eye width from it (rms)",
+                100.0 * fit.error[0],
+                100.0 * fit.error[1]
+            );
+        }
+        let head = face::generate_head(&fit.params, args.resolution).context("the fitted head")?;
+        let face = face::rig::Face::new(
+            face::RigInput::generated(&head),
+            &face::MuscleLayout::default_layout()?,
+            &face::RigConfig::default(),
+            face::rig::Face::default_solver_config(),
+        )
+        .context("rigging the fitted head")?;
+        (head, face)
+    } else {
+        face::rig::default_face(args.resolution).context("the default head")?
+    };
     let mut synth = Synthesizer::new(face, FaceAssets::from_generated(&head), models)
         .context("drawing the rig needs a Vulkan adapter (Mesa's lavapipe works)")?;
     let pb = bar(0, "learning", args.quiet);

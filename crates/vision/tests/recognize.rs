@@ -1,6 +1,6 @@
 //! The `recognize` command: its errors, and the loop frames -> AUs -> timeline on the default
 //! head (drawn by the renderer `animate` uses, read back by `recognize`, its CSV played as
-//! `animate --timeline` plays one).
+//! `animate --timeline` plays one); and fitting the rig's head to a subject's neutral.
 
 use std::path::Path;
 use std::process::Command;
@@ -208,5 +208,38 @@ fn frames_of_the_default_head_give_back_their_aus_and_a_timeline_that_plays_them
     // And each frame with a face has its overlay.
     for i in 0..6 {
         assert!(overlay.join(format!("frame_{i:04}.png")).is_file(), "overlay {i}");
+    }
+}
+
+#[test]
+fn the_fitted_head_has_the_subjects_proportions() {
+    if !gpu_available() {
+        return;
+    }
+    let models = vision::FaceModels::load().expect("models");
+    // The subject: the generated "long" face (narrower jaw and chin, longer nose and lower face).
+    let long = face::HeadParams::preset("long").expect("a preset");
+    let subject =
+        vision::Neutral::new(&vision::neutral_landmarks(&long, 3000, &models).expect("drawn")).expect("a neutral");
+    let fit = vision::fit_head(&subject, &models, 3000, 3, |_, _| {}).expect("fits");
+    assert!(
+        fit.error[1] < 0.4 * fit.error[0],
+        "the landmarks come closer: {:.4} -> {:.4} eye widths",
+        fit.error[0],
+        fit.error[1]
+    );
+    let avg = face::HeadParams::default();
+    // What the front view shows most plainly moves towards the subject.
+    for (name, a, f, t) in [
+        (
+            "lower face height",
+            avg.lower_face_height,
+            fit.params.lower_face_height,
+            long.lower_face_height,
+        ),
+        ("chin width", avg.chin_width, fit.params.chin_width, long.chin_width),
+        ("nose length", avg.nose_length, fit.params.nose_length, long.nose_length),
+    ] {
+        assert!((f - t).abs() < (a - t).abs(), "{name}: {a} -> {f}, the subject's {t}");
     }
 }
