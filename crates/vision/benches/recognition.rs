@@ -39,12 +39,7 @@ fn heads() -> Result<Vec<Head>, Box<dyn std::error::Error>> {
     let mut out = Vec::new();
     for (name, params) in face::HeadParams::presets().into_iter().take(3) {
         let h = face::generate_head(&params, 7000)?;
-        let f = face::rig::Face::new(
-            face::RigInput::generated(&h),
-            &face::rig::MuscleLayout::default_layout()?,
-            &face::rig::RigConfig::default(),
-            face::rig::Face::default_solver_config(),
-        )?;
+        let f = face::rig::rig_generated(&h)?;
         out.push((name.to_string(), f, FaceAssets::from_generated(&h)));
     }
     if let Some(dir) = std::env::var_os("TENSION_FACES_DIR") {
@@ -134,12 +129,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let basis = if std::env::var("EVAL_FIT").is_ok_and(|s| s == "1") {
             let fit = vision::fit_head(&neutral, &models, 7000, 4, |_, _| {})?;
             let h = face::generate_head(&fit.params, 7000)?;
-            let f = face::rig::Face::new(
-                face::RigInput::generated(&h),
-                &face::rig::MuscleLayout::default_layout()?,
-                &face::rig::RigConfig::default(),
-                face::rig::Face::default_solver_config(),
-            )?;
+            let f = face::rig::rig_generated(&h)?;
             let mut s = Synthesizer::new(f, FaceAssets::from_generated(&h), models.clone())?;
             fitted = Basis::learn(&mut s, |_, _| {})?;
             println!(

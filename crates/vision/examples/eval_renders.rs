@@ -19,12 +19,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (name, params) in face::HeadParams::presets().into_iter().skip(1) {
         if std::env::var("PRESETS").is_ok_and(|s| s == "1") {
             let h = face::generate_head(&params, 7000)?;
-            let f = face::rig::Face::new(
-                face::RigInput::generated(&h),
-                &face::rig::MuscleLayout::default_layout()?,
-                &face::rig::RigConfig::default(),
-                face::rig::Face::default_solver_config(),
-            )?;
+            let f = face::rig::rig_generated(&h)?;
             heads.push((name, f, FaceAssets::from_generated(&h)));
         }
     }
@@ -123,12 +118,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             );
             println!("{:?}", fit.params);
             let h = face::generate_head(&fit.params, 7000)?;
-            let f = face::rig::Face::new(
-                face::RigInput::generated(&h),
-                &face::rig::MuscleLayout::default_layout()?,
-                &face::rig::RigConfig::default(),
-                face::rig::Face::default_solver_config(),
-            )?;
+            let f = face::rig::rig_generated(&h)?;
             let mut s = Synthesizer::with_config(f, FaceAssets::from_generated(&h), models.clone(), config)?;
             basis = Basis::learn(&mut s, |_, _| {})?;
         }

@@ -49,12 +49,7 @@ pub fn neutral_landmarks(
     models: &FaceModels,
 ) -> Result<Vec<[f32; 3]>, SynthError> {
     let head = face::generate_head(params, resolution).map_err(|e| SynthError::Rig(e.into()))?;
-    let face = face::rig::Face::new(
-        face::RigInput::generated(&head),
-        &face::MuscleLayout::default_layout().map_err(face::RigError::from)?,
-        &face::RigConfig::default(),
-        face::rig::Face::default_solver_config(),
-    )?;
+    let face = face::rig::rig_generated(&head)?;
     let config = RenderConfig {
         width: SYNTH_SIDE,
         height: SYNTH_SIDE,

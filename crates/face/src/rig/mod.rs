@@ -98,12 +98,18 @@ pub enum RigError {
 /// without `--face`.
 pub fn default_face(resolution: usize) -> Result<(GeneratedHead, Face), RigError> {
     let head = crate::generate_head(&crate::HeadParams::default(), resolution)?;
+    let face = rig_generated(&head)?;
+    Ok((head, face))
+}
+
+/// A generated head (of any proportions) rigged as [`default_face`] rigs the default one: the
+/// shipped layout, the default rig settings and [`Face::default_solver_config`].
+pub fn rig_generated(head: &GeneratedHead) -> Result<Face, RigError> {
     let layout = MuscleLayout::default_layout()?;
-    let face = Face::new(
-        RigInput::generated(&head),
+    Face::new(
+        RigInput::generated(head),
         &layout,
         &RigConfig::default(),
         Face::default_solver_config(),
-    )?;
-    Ok((head, face))
+    )
 }

@@ -414,13 +414,7 @@ fn run(args: &Args) -> Result<()> {
             );
         }
         let head = face::generate_head(&fit.params, args.resolution).context("the fitted head")?;
-        let face = face::rig::Face::new(
-            face::RigInput::generated(&head),
-            &face::MuscleLayout::default_layout()?,
-            &face::RigConfig::default(),
-            face::rig::Face::default_solver_config(),
-        )
-        .context("rigging the fitted head")?;
+        let face = face::rig::rig_generated(&head).context("rigging the fitted head")?;
         (head, face)
     } else {
         face::rig::default_face(args.resolution).context("the default head")?
