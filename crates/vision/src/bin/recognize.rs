@@ -273,6 +273,9 @@ fn median_neutral(frames: &[Frame]) -> Option<Vec<[f32; 3]>> {
             )
         })
         .collect();
+    if registered.is_empty() {
+        return None;
+    }
     let mut out = vec![[0.0f32; 3]; first.len()];
     let mut column = Vec::with_capacity(registered.len());
     for (i, o) in out.iter_mut().enumerate() {
