@@ -15,6 +15,9 @@ use face_render::{FaceAssets, FaceRenderer, FaceStyle, View};
 use facs::{ActionUnit, AuIntensities, Laterality};
 use vision::{Basis, FaceModels, Neutral, Synthesizer, Tracker};
 
+#[path = "../examples/common/heads.rs"]
+mod heads;
+
 /// A small deterministic generator (xorshift), so every run draws the same frames.
 struct Rng(u64);
 impl Rng {
@@ -30,34 +33,6 @@ impl Rng {
     fn pick<T: Copy>(&mut self, v: &[T]) -> T {
         v[(self.next() % v.len() as u64) as usize]
     }
-}
-
-/// A head to read: its name, its rigged face, what it is drawn with.
-type Head = (String, face::rig::Face, FaceAssets);
-
-fn heads() -> Result<Vec<Head>, Box<dyn std::error::Error>> {
-    let mut out = Vec::new();
-    for (name, params) in face::HeadParams::presets().into_iter().take(3) {
-        let h = face::generate_head(&params, 7000)?;
-        let f = face::rig::rig_generated(&h)?;
-        out.push((name.to_string(), f, FaceAssets::from_generated(&h)));
-    }
-    if let Some(dir) = std::env::var_os("TENSION_FACES_DIR") {
-        let dir = std::path::PathBuf::from(dir).join("ict-facekit");
-        let imported = face::import::load_head(
-            &dir.join("ict_skin_face_headneck.obj"),
-            Some(&dir.join("landmarks.json")),
-        )?;
-        let lm = imported.landmarks.ok_or("ICT landmarks")?;
-        let f = face::rig::Face::new(
-            face::RigInput::new(&imported.mesh, &lm),
-            &face::rig::MuscleLayout::default_layout()?,
-            &face::rig::RigConfig::default(),
-            face::rig::Face::default_solver_config(),
-        )?;
-        out.push(("ict".into(), f, FaceAssets::default()));
-    }
-    Ok(out)
 }
 
 /// Shifts the image by (dx, dy) pixels (edge pixels repeated) and adds noise of `sigma` levels.
@@ -89,7 +64,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     // `EVAL_NUISANCE=0` draws the frames without head turns, shifts and noise.
     let nuisance = std::env::var("EVAL_NUISANCE").map_or(1.0f32, |s| if s == "0" { 0.0 } else { 1.0 });
     let models = FaceModels::load()?;
-    let heads = heads()?;
+    let heads = heads::heads(3)?;
     let t = Instant::now();
     let mut synth = Synthesizer::new(heads[0].1.clone(), heads[0].2.clone(), models.clone())?;
     let basis = Basis::learn(&mut synth, |_, _| {})?;

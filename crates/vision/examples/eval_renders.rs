@@ -11,33 +11,20 @@ use facs::AuSet;
 use std::time::Instant;
 use vision::{Basis, FaceModels, Neutral, Synthesizer, Tracker};
 
+#[path = "common/heads.rs"]
+mod heads;
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sets: Vec<String> = std::env::args().skip(1).collect();
     let models = FaceModels::load()?;
-    let (head, face) = face::rig::default_face(7000)?;
-    let mut heads = vec![("default", face, FaceAssets::from_generated(&head))];
-    for (name, params) in face::HeadParams::presets().into_iter().skip(1) {
-        if std::env::var("PRESETS").is_ok_and(|s| s == "1") {
-            let h = face::generate_head(&params, 7000)?;
-            let f = face::rig::rig_generated(&h)?;
-            heads.push((name, f, FaceAssets::from_generated(&h)));
-        }
-    }
-    if let Some(dir) = std::env::var_os("TENSION_FACES_DIR") {
-        let dir = std::path::PathBuf::from(dir).join("ict-facekit");
-        let imported = face::import::load_head(
-            &dir.join("ict_skin_face_headneck.obj"),
-            Some(&dir.join("landmarks.json")),
-        )?;
-        let (mesh, lm) = (imported.mesh, imported.landmarks.expect("landmarks"));
-        let f = face::rig::Face::new(
-            face::RigInput::new(&mesh, &lm),
-            &face::rig::MuscleLayout::default_layout()?,
-            &face::rig::RigConfig::default(),
-            face::rig::Face::default_solver_config(),
-        )?;
-        heads.push(("ict", f, FaceAssets::default()));
-    }
+    // The average head ("default") first; the other presets with `PRESETS=1`.
+    let presets = if std::env::var("PRESETS").is_ok_and(|s| s == "1") {
+        usize::MAX
+    } else {
+        1
+    };
+    let mut heads = heads::heads(presets)?;
+    heads[0].0 = "default".into();
     let side: u32 = std::env::var("SYNTH_SIDE")
         .ok()
         .and_then(|s| s.parse().ok())

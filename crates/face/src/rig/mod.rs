@@ -102,6 +102,18 @@ pub fn default_face(resolution: usize) -> Result<(GeneratedHead, Face), RigError
     Ok((head, face))
 }
 
+/// An imported mesh with its 68 landmarks rigged with the shipped layout, the default rig
+/// settings and [`Face::default_solver_config`] (as `animate --face` rigs it by default).
+pub fn rig_mesh(mesh: &crate::Mesh, landmarks: &crate::Landmarks68) -> Result<Face, RigError> {
+    let layout = MuscleLayout::default_layout()?;
+    Face::new(
+        RigInput::new(mesh, landmarks),
+        &layout,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )
+}
+
 /// A generated head (of any proportions) rigged as [`default_face`] rigs the default one: the
 /// shipped layout, the default rig settings and [`Face::default_solver_config`].
 pub fn rig_generated(head: &GeneratedHead) -> Result<Face, RigError> {
