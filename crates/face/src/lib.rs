@@ -12,6 +12,7 @@ pub mod color;
 pub mod error;
 pub mod export;
 pub mod fidelity;
+pub mod fit;
 mod head;
 pub mod import;
 mod landmarks;

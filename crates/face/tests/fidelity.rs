@@ -187,6 +187,16 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
             }
         }
     }
+    // Over every reference, sides included: the shipped layout, fitted on the bilateral ten, gives
+    // mean cosine 0.808 and amplitude 0.91 (0.775 and 0.89 with the hand-placed layout before it).
+    let (mut cos, mut amp) = (0.0, 0.0);
+    for r in &refs {
+        let got = m.measure(&r.aus, Some(&r.displacement)).expect("pose");
+        cos += got.cosine.unwrap_or(0.0) / refs.len() as f32;
+        amp += got.amplitude.unwrap_or(0.0) / refs.len() as f32;
+    }
+    assert!(cos > 0.8, "mean cosine to the ICT scans {cos}");
+    assert!((0.7..1.4).contains(&amp), "mean amplitude ratio {amp}");
 }
 
 /// Issue 9's quality bar on the ICT scan head, for every AU the face shows at E and every combination

@@ -122,10 +122,11 @@ static DEFAULT_ROWS: &[(u8, &[MuscleWeight])] = &[
     (2, &[w(FrontalisLateral, 1.0)]),
     (
         4,
+        // Depressor supercilii and procerus fitted on ICT-FaceKit's browDown (by hand 0.6 and 0.5).
         &[
             w(CorrugatorSupercilii, 1.0),
-            w(DepressorSupercilii, 0.6),
-            w(Procerus, 0.5),
+            w(DepressorSupercilii, 0.45),
+            w(Procerus, 0.35),
         ],
     ),
     (5, &[w(LevatorPalpebraeSuperioris, 1.0)]),
@@ -417,8 +418,8 @@ mod tests {
     fn au_4_drives_corrugator_depressor_and_procerus_in_proportion() {
         let s = MuscleTable::default().muscle_status(&intensities(&[(4, Laterality::Both, 1.0)]));
         assert_eq!(s.get(Muscle::CorrugatorSupercilii, Side::Left), 1.0);
-        assert_eq!(s.get(Muscle::DepressorSupercilii, Side::Right), 0.6);
-        assert_eq!(s.get(Muscle::Procerus, Side::Left), 0.5);
+        assert_eq!(s.get(Muscle::DepressorSupercilii, Side::Right), 0.45);
+        assert_eq!(s.get(Muscle::Procerus, Side::Left), 0.35);
     }
 
     #[test]

@@ -143,6 +143,10 @@ struct Args {
     /// A muscle layout (JSON) instead of the shipped one.
     #[arg(long, value_name = "FILE")]
     layout: Option<PathBuf>,
+    /// An AU-to-muscle table (facs JSON, e.g. what `fit --table-out` writes): the rows it lists
+    /// replace the built-in ones.
+    #[arg(long, value_name = "FILE")]
+    table: Option<PathBuf>,
     /// Animate from neutral to this AU set (FACS notation like `R1+2B+4C`, or an emotion name).
     #[arg(long, value_name = "NOTATION", conflicts_with = "timeline")]
     aus: Option<String>,
@@ -412,7 +416,10 @@ fn rig(args: &Args, loaded: Loaded, backend: tension_core::Backend) -> Result<He
 fn run(args: &Args) -> Result<()> {
     let started = Instant::now();
     let scale = IntensityScale::default();
-    let table = MuscleTable::default();
+    let table = match &args.table {
+        Some(t) => MuscleTable::load(t).map_err(|e| anyhow::anyhow!("--table {}: {e}", t.display()))?,
+        None => MuscleTable::default(),
+    };
     let animating = args.aus.is_some() || args.timeline.is_some();
     if !animating {
         for (given, flag) in [
@@ -439,6 +446,7 @@ fn run(args: &Args) -> Result<()> {
     for (flag, p) in [
         ("--landmarks", &args.landmarks),
         ("--layout", &args.layout),
+        ("--table", &args.table),
         ("--timeline", &args.timeline),
     ] {
         if let Some(p) = p {
@@ -492,6 +500,7 @@ fn run(args: &Args) -> Result<()> {
         say(args, format!("note: {n}"));
     }
     let mut head = rig(args, loaded, backend)?;
+    head.face.set_table(table.clone());
     let config = RenderConfig {
         width: args.size.width,
         height: args.size.height,
