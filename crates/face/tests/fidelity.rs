@@ -188,7 +188,7 @@ fn ict_head_moves_like_its_scans_where_the_rig_is_fitted() {
         }
     }
     // Over every reference, sides included: the shipped layout, fitted on the bilateral ten, gives
-    // mean cosine 0.808 and amplitude 0.91 (0.775 and 0.89 with the hand-placed layout before it).
+    // mean cosine 0.807 and amplitude 0.91 (0.775 and 0.89 with the hand-placed layout before it).
     let (mut cos, mut amp) = (0.0, 0.0);
     for r in &refs {
         let got = m.measure(&r.aus, Some(&r.displacement)).expect("pose");
