@@ -417,9 +417,14 @@ mod tests {
     #[test]
     fn au_4_drives_corrugator_depressor_and_procerus_in_proportion() {
         let s = MuscleTable::default().muscle_status(&intensities(&[(4, Laterality::Both, 1.0)]));
-        assert_eq!(s.get(Muscle::CorrugatorSupercilii, Side::Left), 1.0);
-        assert_eq!(s.get(Muscle::DepressorSupercilii, Side::Right), 0.45);
-        assert_eq!(s.get(Muscle::Procerus, Side::Left), 0.35);
+        // Each muscle at its weight (probabilistic-or of one demand, exact to f32 rounding).
+        for (m, side, w) in [
+            (Muscle::CorrugatorSupercilii, Side::Left, 1.0),
+            (Muscle::DepressorSupercilii, Side::Right, 0.45),
+            (Muscle::Procerus, Side::Left, 0.35),
+        ] {
+            assert!((s.get(m, side) - w).abs() < 1.0e-6, "{m:?}: {} not {w}", s.get(m, side));
+        }
     }
 
     #[test]
