@@ -12,6 +12,7 @@ use face::parts::{HeadPart, PartPose, generated_parts};
 use face::{Face, GeneratedHead};
 use glam::{Quat, UVec2, Vec2, Vec3};
 use image::RgbaImage;
+use tension_render::wgpu;
 use tension_render::{
     Bounds, Camera, Layer, LineInput, MeshInput, Overlays, PointInput, RenderConfig, RenderError, Renderer, Scene,
     Style,
@@ -233,6 +234,9 @@ pub struct FaceRenderer {
     landmarks0: [Vec3; 68],
     /// Draw the 68 landmarks on top (green dots).
     pub show_landmarks: bool,
+    /// Per-vertex skin colours to draw instead of the head's own (a heat map), when one per
+    /// skin vertex.
+    pub skin_colors: Option<Vec<[f32; 3]>>,
     skin: Vec<Vec3>,
     /// The parts' positions this frame, one after the other.
     eyes: Vec<Vec3>,
@@ -304,8 +308,23 @@ pub fn face_framing(landmarks: &[Vec3; 68], view: View) -> Bounds {
 impl FaceRenderer {
     /// A renderer of `config`'s size for `face` (framed on its landmarks now, normally neutral)
     /// with `assets` (colours must have one entry per skin vertex, or are ignored).
-    pub fn new(face: &Face, mut assets: FaceAssets, config: RenderConfig) -> Result<Self, RenderError> {
-        let renderer = Renderer::new(config)?;
+    pub fn new(face: &Face, assets: FaceAssets, config: RenderConfig) -> Result<Self, RenderError> {
+        Self::with_renderer(face, assets, Renderer::new(config)?)
+    }
+
+    /// [`FaceRenderer::new`] on a device the host already has (egui's, in the editor), so the
+    /// image can be shown from [`FaceRenderer::texture_view`] without leaving the GPU.
+    pub fn with_device(
+        face: &Face,
+        assets: FaceAssets,
+        config: RenderConfig,
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+    ) -> Result<Self, RenderError> {
+        Self::with_renderer(face, assets, Renderer::with_device(device, queue, config)?)
+    }
+
+    fn with_renderer(face: &Face, mut assets: FaceAssets, renderer: Renderer) -> Result<Self, RenderError> {
         if assets.colors.as_ref().is_some_and(|c| c.len() != face.vertex_count()) {
             assets.colors = None;
         }
@@ -326,6 +345,7 @@ impl FaceRenderer {
             pivot,
             landmarks0: landmarks,
             show_landmarks: false,
+            skin_colors: None,
             skin: Vec::new(),
             eyes: Vec::new(),
             landmarks: Vec::new(),
@@ -348,6 +368,7 @@ impl FaceRenderer {
             pivot: self.pivot,
             landmarks0: self.landmarks0,
             show_landmarks: self.show_landmarks,
+            skin_colors: self.skin_colors.clone(),
             skin: Vec::new(),
             eyes: Vec::new(),
             landmarks: Vec::new(),
@@ -406,6 +427,40 @@ impl FaceRenderer {
         style: FaceStyle,
         image: &mut RgbaImage,
     ) -> Result<Vec<Option<Vec2>>, RenderError> {
+        let camera = self.camera(view);
+        self.draw(pose, &camera, style, Some(image))?;
+        let size = self.renderer.size();
+        Ok(self.landmarks.iter().map(|&p| camera.project(p, size)).collect())
+    }
+
+    /// Draws a captured pose through any `camera` into the renderer's texture, with no read-back
+    /// ([`FaceRenderer::texture_view`] shows it on the same device): an editor's viewport.
+    pub fn render_pose_to_texture(
+        &mut self,
+        pose: &FacePose,
+        camera: &Camera,
+        style: FaceStyle,
+    ) -> Result<(), RenderError> {
+        self.draw(pose, camera, style, None)
+    }
+
+    /// The texture [`FaceRenderer::render_pose_to_texture`] draws into ([`Renderer::texture_view`]).
+    pub fn texture_view(&self) -> &wgpu::TextureView {
+        self.renderer.texture_view()
+    }
+
+    /// Changes the image size (a viewport that was resized).
+    pub fn resize(&mut self, width: u32, height: u32) -> Result<(), RenderError> {
+        self.renderer.resize(width, height)
+    }
+
+    fn draw(
+        &mut self,
+        pose: &FacePose,
+        camera: &Camera,
+        style: FaceStyle,
+        image: Option<&mut RgbaImage>,
+    ) -> Result<(), RenderError> {
         let (pivot, rot) = (self.pivot, pose.head_rotation);
         let turn = |p: Vec3| rot * (p - pivot) + pivot;
         self.skin.clear();
@@ -434,7 +489,10 @@ impl FaceRenderer {
             ..Overlays::default()
         });
         let mut skin = MeshInput::new(&self.skin, &self.triangles);
-        if let Some(c) = &self.assets.colors {
+        let n = self.skin.len();
+        if let Some(c) = self.skin_colors.as_ref().filter(|c| c.len() == n) {
+            skin = skin.with_colors(c);
+        } else if let Some(c) = &self.assets.colors {
             skin = skin.with_colors(c);
         }
         scene = scene.with_mesh(skin);
@@ -448,7 +506,6 @@ impl FaceRenderer {
             scene = scene.with_mesh(m);
             start += n;
         }
-        let camera = self.camera(view);
         if style == FaceStyle::Arcs {
             // The vector display shows the near side of the net: arcs with an end facing the camera.
             self.normals.resize(self.skin.len(), Vec3::ZERO);
@@ -479,9 +536,9 @@ impl FaceRenderer {
         if self.show_landmarks {
             scene = scene.with_points(PointInput::new(&self.landmarks, Layer::Landmarks));
         }
-        self.renderer
-            .render_into(&scene, &camera, style.render_style(), image)?;
-        let size = self.renderer.size();
-        Ok(self.landmarks.iter().map(|&p| camera.project(p, size)).collect())
+        match image {
+            Some(image) => self.renderer.render_into(&scene, camera, style.render_style(), image),
+            None => self.renderer.render_to_texture(&scene, camera, style.render_style()),
+        }
     }
 }

@@ -304,13 +304,39 @@ impl Renderer {
         let draws = self.fill_scratch(scene, camera, style)?;
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
-        let result = self.upload_and_draw(scene, camera, style, draws, image);
+        let result = self.upload_and_draw(scene, camera, style, draws, Some(image));
         let oom = block_on(oom.pop());
         let invalid = block_on(scope.pop());
         if let Some(e) = invalid.or(oom) {
             return Err(RenderError::Gpu(e.to_string()));
         }
         result
+    }
+
+    /// Draws `scene` into the renderer's own texture and leaves it there, with no read-back to
+    /// the CPU: for a host that shows [`Renderer::texture_view`] on the same device (an editor's
+    /// viewport). The draw is submitted when this returns; wgpu orders it before any later use of
+    /// the texture on the queue.
+    pub fn render_to_texture(&mut self, scene: &Scene<'_>, camera: &Camera, style: Style) -> Result<(), RenderError> {
+        scene.validate()?;
+        camera.validate()?;
+        let draws = self.fill_scratch(scene, camera, style)?;
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let result = self.upload_and_draw(scene, camera, style, draws, None);
+        let oom = block_on(oom.pop());
+        let invalid = block_on(scope.pop());
+        if let Some(e) = invalid.or(oom) {
+            return Err(RenderError::Gpu(e.to_string()));
+        }
+        result
+    }
+
+    /// The image [`Renderer::render_to_texture`] draws: an `Rgba8Unorm` texture holding
+    /// sRGB-encoded colour (the bytes a PNG of it would hold, as egui's own textures are sampled),
+    /// [`Renderer::size`] big; a new view after [`Renderer::resize`] to a new size.
+    pub fn texture_view(&self) -> &wgpu::TextureView {
+        &self.targets.resolved_view
     }
 
     /// [`Renderer::render`], then saves the image as PNG at `path` atomically (temporary file
@@ -430,7 +456,7 @@ impl Renderer {
         camera: &Camera,
         style: Style,
         draws: DrawCounts,
-        image: &mut RgbaImage,
+        image: Option<&mut RgbaImage>,
     ) -> Result<(), RenderError> {
         let (device, queue) = (&self.device, &self.queue);
         let s = &self.scratch;
@@ -503,6 +529,10 @@ impl Renderer {
                 pass.draw(0..6, 0..draws.points);
             }
         }
+        let Some(image) = image else {
+            queue.submit([encoder.finish()]);
+            return Ok(());
+        };
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
                 texture: &t.resolved,
@@ -664,12 +694,16 @@ fn create_targets(device: &wgpu::Device, config: RenderConfig, sample_count: u32
         })
     };
     let attach = wgpu::TextureUsages::RENDER_ATTACHMENT;
-    let resolved = texture(
-        "tension-render image",
-        1,
-        COLOR_FORMAT,
-        attach | wgpu::TextureUsages::COPY_SRC,
-    );
+    let resolved = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("tension-render image"),
+        size: extent,
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: COLOR_FORMAT,
+        usage: attach | wgpu::TextureUsages::COPY_SRC | wgpu::TextureUsages::TEXTURE_BINDING,
+        view_formats: &[],
+    });
     let msaa_view = (sample_count > 1)
         .then(|| texture("tension-render msaa", sample_count, COLOR_FORMAT, attach).create_view(&Default::default()));
     let depth = texture("tension-render depth", sample_count, DEPTH_FORMAT, attach);

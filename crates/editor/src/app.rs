@@ -1,0 +1,926 @@
+//! The editor's window: muscles on the left, AUs on the right, the timeline below, the face in
+//! the middle. Every edit goes through [`EditorApp::edit`], which records it for undo.
+
+use std::path::{Path, PathBuf};
+
+use egui::{Color32, RichText};
+use face::Face;
+use face::rig::layout::{Anchor, LayoutKind, MuscleEntry};
+use face_render::{FacePose, FaceStyle, View};
+use facs::{ActionUnit, AuKind, AuSet, IntensityScale, Muscle, MuscleStatus, MuscleTable, RigidStatus, Side, Timeline};
+use glam::Vec3;
+
+use crate::poser::{HeadSource, Poser, Update};
+use crate::project::{HeadChoice, History, PoseAu, PoseSide, Project};
+use crate::viewport::{Heat, Viewport};
+
+/// How the editor starts.
+#[derive(Clone, Debug, Default)]
+pub struct EditorOptions {
+    /// A project to open.
+    pub project: Option<PathBuf>,
+    /// Vertex count of the default head for a new project.
+    pub resolution: Option<usize>,
+    /// Save a screenshot of the window here once the face is rigged, posed and drawn, then close
+    /// (for CI and documentation).
+    pub screenshot: Option<PathBuf>,
+}
+
+/// Default vertex count of the default head in the editor (posed live on the CPU).
+pub const EDITOR_RESOLUTION: usize = 4_000;
+
+/// A path being asked for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Prompt {
+    Open,
+    SaveAs,
+    ImportTimeline,
+}
+
+/// The editor application.
+pub struct EditorApp {
+    project: Project,
+    path: Option<PathBuf>,
+    saved: Option<Project>,
+    history: History,
+    table: MuscleTable,
+    poser: Poser,
+    face: Option<Box<Face>>,
+    rest: Vec<Vec3>,
+    rest_landmarks: [Vec3; 68],
+    pose: Option<FacePose>,
+    pose_id: u64,
+    viewport: Option<Viewport>,
+    render_state: Option<egui_wgpu::RenderState>,
+    head: HeadSource,
+    notation: String,
+    notation_error: Option<String>,
+    selected_muscle: Option<usize>,
+    selected_au: Option<ActionUnit>,
+    contraction: f32,
+    message: Option<String>,
+    prompt: Option<(Prompt, String)>,
+    timeline_t: f64,
+    playing: bool,
+    last_sweeps: u32,
+    confirm_discard: Option<Prompt>,
+    screenshot: Option<PathBuf>,
+    idle_frames: u32,
+}
+
+fn load_head(choice: &HeadChoice, base: Option<&Path>) -> Result<HeadSource, String> {
+    match choice {
+        HeadChoice::Default { resolution } => face::generate_head(&face::HeadParams::default(), *resolution)
+            .map(|h| HeadSource::Generated(Box::new(h)))
+            .map_err(|e| e.to_string()),
+        HeadChoice::Mesh { path, landmarks } => {
+            let rel = |p: &Path| match base {
+                Some(b) if p.is_relative() => b.join(p),
+                _ => p.to_path_buf(),
+            };
+            let mesh_path = rel(path);
+            let lm_path = landmarks.as_deref().map(rel);
+            let head = face::load_head(&mesh_path, lm_path.as_deref()).map_err(|e| e.to_string())?;
+            let landmarks = head
+                .landmarks
+                .ok_or_else(|| format!("{}: no 68 landmarks (give a landmarks file)", mesh_path.display()))?;
+            let colors = head.colors.filter(|c| c.len() == head.mesh.positions.len());
+            Ok(HeadSource::Imported {
+                mesh: Box::new(head.mesh),
+                landmarks: Box::new(landmarks),
+                assets: face_render::FaceAssets {
+                    colors,
+                    parts: Vec::new(),
+                },
+            })
+        }
+    }
+}
+
+impl EditorApp {
+    /// The app, from eframe's creation context (its wgpu device draws the viewport).
+    pub fn new(cc: &eframe::CreationContext<'_>, options: EditorOptions) -> EditorApp {
+        let mut message = None;
+        let (project, path) = match &options.project {
+            Some(p) => match Project::load(p) {
+                Ok(project) => (project, Some(p.clone())),
+                Err(e) => {
+                    message = Some(e.to_string());
+                    (Self::fallback_project(options.resolution), None)
+                }
+            },
+            None => (Self::fallback_project(options.resolution), None),
+        };
+        let mut app = Self::with_project(project, path, cc.wgpu_render_state.clone());
+        if message.is_some() {
+            app.message = message;
+        }
+        app.screenshot = options.screenshot.clone();
+        app
+    }
+
+    fn fallback_project(resolution: Option<usize>) -> Project {
+        Project::new_default(resolution.unwrap_or(EDITOR_RESOLUTION)).unwrap_or_else(|_| {
+            // The shipped layout is compiled in and checked by its tests; this cannot happen.
+            unreachable!("the shipped muscle layout does not load")
+        })
+    }
+
+    /// The app on `project` (saved at `path`), drawing with `render_state` when given.
+    pub fn with_project(
+        project: Project,
+        path: Option<PathBuf>,
+        render_state: Option<egui_wgpu::RenderState>,
+    ) -> EditorApp {
+        let base = path.as_deref().and_then(Path::parent).map(Path::to_path_buf);
+        let mut message = None;
+        let head = match load_head(&project.head, base.as_deref()) {
+            Ok(h) => h,
+            Err(e) => {
+                message = Some(format!("head: {e}; opened the default head instead"));
+                load_head(
+                    &HeadChoice::Default {
+                        resolution: EDITOR_RESOLUTION,
+                    },
+                    None,
+                )
+                .unwrap_or_else(|_| unreachable!("the default head always generates"))
+            }
+        };
+        let table = project.table().unwrap_or_default();
+        let poser = Poser::start(head.clone(), project.layout.clone(), table.clone());
+        let notation = project_notation(&project);
+        let saved = path.as_ref().map(|_| project.clone());
+        let mut app = EditorApp {
+            project,
+            path,
+            saved,
+            history: History::default(),
+            table,
+            poser,
+            face: None,
+            rest: Vec::new(),
+            rest_landmarks: [Vec3::ZERO; 68],
+            pose: None,
+            pose_id: 0,
+            viewport: None,
+            render_state,
+            head,
+            notation,
+            notation_error: None,
+            selected_muscle: None,
+            selected_au: None,
+            contraction: 0.0,
+            message,
+            prompt: None,
+            timeline_t: 0.0,
+            playing: false,
+            last_sweeps: 0,
+            confirm_discard: None,
+            screenshot: None,
+            idle_frames: 0,
+        };
+        app.request_pose(4);
+        app
+    }
+
+    /// The project as edited.
+    pub fn project(&self) -> &Project {
+        &self.project
+    }
+
+    /// The pose drawn now (skin, landmarks, fibres), once the head is rigged.
+    pub fn pose(&self) -> Option<&FacePose> {
+        self.pose.as_ref()
+    }
+
+    /// The rest skin of the rigged head.
+    pub fn rest(&self) -> &[Vec3] {
+        &self.rest
+    }
+
+    /// The 68 landmarks of the rigged head at rest.
+    pub fn rest_landmarks(&self) -> &[Vec3; 68] {
+        &self.rest_landmarks
+    }
+
+    /// Whether the solver is still working on an edit.
+    pub fn busy(&self) -> bool {
+        self.poser.busy() || self.face.is_none()
+    }
+
+    /// The notation box's error, if its text does not read.
+    pub fn notation_error(&self) -> Option<&str> {
+        self.notation_error.as_deref()
+    }
+
+    /// The last message shown (an error opening or saving, for example).
+    pub fn message(&self) -> Option<&str> {
+        self.message.as_deref()
+    }
+
+    /// Whether the project differs from what was last saved (or is new).
+    pub fn is_dirty(&self) -> bool {
+        self.saved.as_ref() != Some(&self.project)
+    }
+
+    /// Takes the solver's updates (the UI calls it every frame; tests may too).
+    pub fn poll(&mut self) {
+        for u in self.poser.poll() {
+            match u {
+                Update::Rigged { face, .. } => {
+                    self.rest = face.skin_positions();
+                    self.rest_landmarks = face.landmark_positions();
+                    if self.viewport.is_none()
+                        && let Some(rs) = &self.render_state
+                    {
+                        match Viewport::new(&face, self.head.assets(), &rs.device, &rs.queue) {
+                            Ok(v) => self.viewport = Some(v),
+                            Err(e) => self.message = Some(format!("viewport: {e}")),
+                        }
+                    }
+                    self.face = Some(face);
+                }
+                Update::Frame { pose, sweeps, .. } => {
+                    self.pose = Some(*pose);
+                    self.pose_id += 1;
+                    self.last_sweeps = sweeps;
+                }
+                Update::Failed { why, .. } => {
+                    if why != "superseded" {
+                        self.message = Some(why);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The muscle and rigid status of the project's pose (and the selected muscle's contraction
+    /// slider, which pulls that muscle on both sides at least that much).
+    fn status(&self) -> (MuscleStatus, RigidStatus) {
+        let (mut m, r) = self.table.status(&self.project.intensities());
+        if let Some(e) = self.selected_muscle.and_then(|i| self.project.layout.muscles.get(i))
+            && self.contraction > 0.0
+        {
+            for side in Side::BOTH {
+                let now = m.get(e.muscle, side);
+                m.set(e.muscle, side, now.max(self.contraction));
+            }
+        }
+        (m, r)
+    }
+
+    fn request_pose(&mut self, increments: u32) {
+        let (m, r) = self.status();
+        self.poser.pose(m, r, increments);
+    }
+
+    fn request_rig(&mut self) {
+        let (m, r) = self.status();
+        self.poser.rig(self.project.layout.clone(), self.table.clone(), m, r);
+    }
+
+    /// Applies `change` to the project as one undoable edit; re-rigs when the layout changed and
+    /// re-poses otherwise.
+    pub fn edit(&mut self, change: impl FnOnce(&mut Project)) {
+        let before = self.project.clone();
+        change(&mut self.project);
+        if self.project == before {
+            return;
+        }
+        self.history.record(before.clone());
+        self.after_change(&before, 4);
+    }
+
+    fn after_change(&mut self, before: &Project, increments: u32) {
+        if self.project.table != before.table {
+            self.table = self.project.table().unwrap_or_default();
+        }
+        if self.project.layout != before.layout {
+            self.request_rig();
+        } else {
+            self.request_pose(increments);
+        }
+        self.notation = project_notation(&self.project);
+    }
+
+    /// Undoes the last edit.
+    pub fn undo(&mut self) {
+        if let Some(prev) = self.history.undo(self.project.clone()) {
+            let before = std::mem::replace(&mut self.project, prev);
+            self.after_change(&before, 4);
+        }
+    }
+
+    /// Redoes the last undone edit.
+    pub fn redo(&mut self) {
+        if let Some(next) = self.history.redo(self.project.clone()) {
+            let before = std::mem::replace(&mut self.project, next);
+            self.after_change(&before, 4);
+        }
+    }
+
+    /// Poses the face from FACS notation (or an emotion name); an error is kept to show beside
+    /// the box and nothing changes.
+    pub fn pose_notation(&mut self, text: &str) {
+        self.notation = text.to_string();
+        if text.trim().is_empty() {
+            self.notation_error = None;
+            self.edit(|p| p.pose.clear());
+            return;
+        }
+        match AuSet::parse(text) {
+            Ok(set) => {
+                self.notation_error = None;
+                let aus = set.to_intensities(&IntensityScale::default());
+                self.edit(|p| p.set_intensities(&aus));
+                self.notation = text.to_string();
+            }
+            Err(e) => self.notation_error = Some(e.to_string()),
+        }
+    }
+
+    /// Saves to `path` (atomically) and makes it the project's file.
+    pub fn save_to(&mut self, path: &Path) {
+        match self.project.save(path) {
+            Ok(()) => {
+                self.path = Some(path.to_path_buf());
+                self.saved = Some(self.project.clone());
+                self.message = Some(format!("saved {}", path.display()));
+            }
+            Err(e) => self.message = Some(e.to_string()),
+        }
+    }
+
+    /// Opens the project at `path` in place of this one (the head is rigged again).
+    pub fn open(&mut self, path: &Path) {
+        match Project::load(path) {
+            Ok(project) => {
+                let rs = self.render_state.take();
+                *self = EditorApp::with_project(project, Some(path.to_path_buf()), rs);
+            }
+            Err(e) => self.message = Some(e.to_string()),
+        }
+    }
+
+    /// Imports a facs JSON timeline or an OpenFace CSV into the project.
+    pub fn import_timeline(&mut self, path: &Path) {
+        match facs::load_timeline(path, &IntensityScale::default()) {
+            Ok(tl) => {
+                let value = serde_json::from_str(&tl.to_json_string()).unwrap_or(serde_json::Value::Null);
+                self.edit(|p| p.timeline = Some(value));
+                self.timeline_t = 0.0;
+            }
+            Err(e) => self.message = Some(format!("{}: {e}", path.display())),
+        }
+    }
+
+    fn timeline(&self) -> Option<Timeline> {
+        let v = self.project.timeline.as_ref()?;
+        Timeline::from_json_str(&v.to_string()).ok()
+    }
+
+    /// Moves the playhead to `t` seconds and poses the face there (one increment, warm-started
+    /// from the frame before, as playback solves it).
+    pub fn scrub(&mut self, t: f64) {
+        let Some(tl) = self.timeline() else { return };
+        self.timeline_t = t.clamp(0.0, tl.duration());
+        let (m, r) = tl.sample_status(self.timeline_t, &self.table, &IntensityScale::default());
+        self.poser.pose(m, r, 1);
+    }
+
+    fn shortcuts(&mut self, ctx: &egui::Context) {
+        let (undo, redo, save) = ctx.input_mut(|i| {
+            let redo = i.consume_key(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z)
+                || i.consume_key(egui::Modifiers::COMMAND, egui::Key::Y);
+            let undo = i.consume_key(egui::Modifiers::COMMAND, egui::Key::Z);
+            let save = i.consume_key(egui::Modifiers::COMMAND, egui::Key::S);
+            (undo, redo, save)
+        });
+        if undo {
+            self.undo();
+        }
+        if redo {
+            self.redo();
+        }
+        if save {
+            match self.path.clone() {
+                Some(p) => self.save_to(&p),
+                None => self.prompt = Some((Prompt::SaveAs, "project.tension.json".into())),
+            }
+        }
+    }
+
+    fn menu(&mut self, ui: &mut egui::Ui) {
+        egui::MenuBar::new().ui(ui, |ui| {
+            ui.menu_button("File", |ui| {
+                if ui.button("New").clicked() {
+                    if self.is_dirty() {
+                        self.confirm_discard = Some(Prompt::Open);
+                        self.prompt = None;
+                    } else {
+                        self.new_project();
+                    }
+                    ui.close();
+                }
+                if ui.button("Open…").clicked() {
+                    self.prompt = Some((Prompt::Open, String::new()));
+                    ui.close();
+                }
+                if ui.button("Save").clicked() {
+                    match self.path.clone() {
+                        Some(p) => self.save_to(&p),
+                        None => self.prompt = Some((Prompt::SaveAs, "project.tension.json".into())),
+                    }
+                    ui.close();
+                }
+                if ui.button("Save as…").clicked() {
+                    let name = self
+                        .path
+                        .as_ref()
+                        .map(|p| p.display().to_string())
+                        .unwrap_or_else(|| "project.tension.json".into());
+                    self.prompt = Some((Prompt::SaveAs, name));
+                    ui.close();
+                }
+                if ui.button("Import timeline…").clicked() {
+                    self.prompt = Some((Prompt::ImportTimeline, String::new()));
+                    ui.close();
+                }
+            });
+            ui.menu_button("Edit", |ui| {
+                if ui
+                    .add_enabled(self.history.can_undo(), egui::Button::new("Undo"))
+                    .clicked()
+                {
+                    self.undo();
+                    ui.close();
+                }
+                if ui
+                    .add_enabled(self.history.can_redo(), egui::Button::new("Redo"))
+                    .clicked()
+                {
+                    self.redo();
+                    ui.close();
+                }
+            });
+            ui.separator();
+            let name = self
+                .path
+                .as_ref()
+                .and_then(|p| p.file_name())
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "untitled".into());
+            ui.label(format!("{name}{}", if self.is_dirty() { " *" } else { "" }));
+            if let Some(m) = &self.message {
+                ui.separator();
+                ui.label(m.clone());
+            }
+        });
+    }
+
+    fn new_project(&mut self) {
+        let rs = self.render_state.take();
+        *self = EditorApp::with_project(Self::fallback_project(None), None, rs);
+    }
+
+    fn prompt_window(&mut self, ctx: &egui::Context) {
+        if let Some(kind) = self.confirm_discard.clone() {
+            let mut close = false;
+            egui::Window::new("Unsaved changes").collapsible(false).show(ctx, |ui| {
+                ui.label("The project has unsaved changes. Discard them?");
+                ui.horizontal(|ui| {
+                    if ui.button("Discard").clicked() {
+                        close = true;
+                        if kind == Prompt::Open {
+                            self.new_project();
+                        }
+                    }
+                    if ui.button("Cancel").clicked() {
+                        close = true;
+                    }
+                });
+            });
+            if close {
+                self.confirm_discard = None;
+            }
+        }
+        let Some((kind, mut text)) = self.prompt.clone() else {
+            return;
+        };
+        let title = match kind {
+            Prompt::Open => "Open project",
+            Prompt::SaveAs => "Save project as",
+            Prompt::ImportTimeline => "Import timeline (facs JSON or OpenFace CSV)",
+        };
+        let mut done = None;
+        egui::Window::new(title).collapsible(false).show(ctx, |ui| {
+            let label = ui.label("Path");
+            let edit = ui
+                .add(egui::TextEdit::singleline(&mut text).desired_width(360.0))
+                .labelled_by(label.id);
+            let enter = edit.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            ui.horizontal(|ui| {
+                if ui.button("OK").clicked() || enter {
+                    done = Some(true);
+                }
+                if ui.button("Cancel").clicked() {
+                    done = Some(false);
+                }
+            });
+        });
+        match done {
+            Some(true) => {
+                self.prompt = None;
+                let path = PathBuf::from(text.trim());
+                match kind {
+                    Prompt::Open => self.open(&path),
+                    Prompt::SaveAs => self.save_to(&path),
+                    Prompt::ImportTimeline => self.import_timeline(&path),
+                }
+            }
+            Some(false) => self.prompt = None,
+            None => self.prompt = Some((kind, text)),
+        }
+    }
+
+    fn muscles_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Muscles");
+        egui::ScrollArea::vertical()
+            .id_salt("muscle list")
+            .max_height(ui.available_height() * 0.45)
+            .show(ui, |ui| {
+                for (i, e) in self.project.layout.muscles.iter().enumerate() {
+                    let side = if e.midline { "midline" } else { "R+L" };
+                    let text = format!("{i:2} {} ({side})", e.muscle.name());
+                    if ui.selectable_label(self.selected_muscle == Some(i), text).clicked() {
+                        self.selected_muscle = Some(i);
+                        self.contraction = 0.0;
+                    }
+                }
+            });
+        ui.horizontal(|ui| {
+            if ui.button("New muscle").clicked() {
+                let entry = new_entry();
+                self.edit(|p| p.layout.muscles.push(entry));
+                self.selected_muscle = Some(self.project.layout.muscles.len() - 1);
+            }
+            if let Some(i) = self.selected_muscle.filter(|&i| i < self.project.layout.muscles.len()) {
+                if ui.button("Duplicate").clicked() {
+                    self.edit(|p| {
+                        let e = p.layout.muscles[i].clone();
+                        p.layout.muscles.insert(i + 1, e);
+                    });
+                    self.selected_muscle = Some(i + 1);
+                }
+                if ui.button("Delete").clicked() {
+                    self.edit(|p| {
+                        p.layout.muscles.remove(i);
+                    });
+                    self.selected_muscle = None;
+                }
+            }
+        });
+        ui.separator();
+        let Some(i) = self.selected_muscle.filter(|&i| i < self.project.layout.muscles.len()) else {
+            ui.label("Select a muscle to edit it.");
+            return;
+        };
+        let mut e = self.project.layout.muscles[i].clone();
+        let mut commit = false;
+        egui::ComboBox::from_label("Muscle")
+            .selected_text(e.muscle.name())
+            .show_ui(ui, |ui| {
+                for &m in Muscle::ALL {
+                    if m.is_midline() == e.midline && ui.selectable_value(&mut e.muscle, m, m.name()).changed() {
+                        commit = true;
+                    }
+                }
+            });
+        let mut drag =
+            |ui: &mut egui::Ui, label: &str, v: &mut f32, range: std::ops::RangeInclusive<f32>, speed: f64| {
+                ui.horizontal(|ui| {
+                    let l = ui.label(label);
+                    let r = ui
+                        .add(egui::DragValue::new(v).range(range).speed(speed).max_decimals(3))
+                        .labelled_by(l.id);
+                    if r.drag_stopped() || (r.changed() && !r.dragged()) {
+                        commit = true;
+                    }
+                });
+            };
+        drag(ui, "Max force", &mut e.max_force, 0.0..=50.0, 0.02);
+        drag(ui, "Head radius cm", &mut e.head_radius_cm, 0.05..=5.0, 0.01);
+        let mut fibers = e.fibers as f32;
+        drag(ui, "Fibres", &mut fibers, 1.0..=64.0, 0.1);
+        e.fibers = fibers.round().clamp(1.0, 64.0) as u32;
+        match e.kind {
+            LayoutKind::Linear => {
+                drag(ui, "Spread cm", &mut e.spread_cm, 0.0..=10.0, 0.01);
+                for (name, a) in [("Insertion", e.insertion.as_mut()), ("Origin", e.origin.as_mut())] {
+                    if let Some(a) = a {
+                        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                            drag(ui, &format!("{name} {axis} cm"), &mut a.offset[k], -20.0..=20.0, 0.01);
+                        }
+                    }
+                }
+            }
+            LayoutKind::Sphincter => {
+                if let Some(a) = e.centre.as_mut() {
+                    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+                        drag(ui, &format!("Centre {axis} cm"), &mut a.offset[k], -20.0..=20.0, 0.01);
+                    }
+                }
+                if let Some(ax) = e.semi_axes_cm.as_mut() {
+                    drag(ui, "Semi-axis x cm", &mut ax[0], 0.1..=20.0, 0.01);
+                    drag(ui, "Semi-axis y cm", &mut ax[1], 0.1..=20.0, 0.01);
+                }
+            }
+        }
+        if commit && e != self.project.layout.muscles[i] {
+            self.edit(|p| p.layout.muscles[i] = e);
+        }
+        ui.separator();
+        ui.horizontal(|ui| {
+            let l = ui.label("Contraction");
+            let r = ui
+                .add(egui::Slider::new(&mut self.contraction, 0.0..=1.0))
+                .labelled_by(l.id);
+            if r.changed() {
+                self.request_pose(1);
+            }
+        });
+    }
+
+    fn aus_panel(&mut self, ui: &mut egui::Ui) {
+        ui.heading("Action units");
+        let mut text = self.notation.clone();
+        ui.horizontal(|ui| {
+            let l = ui.label("Notation");
+            let r = ui
+                .add(egui::TextEdit::singleline(&mut text).desired_width(160.0))
+                .labelled_by(l.id);
+            let enter = r.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            if ui.button("Pose").clicked() || enter {
+                self.pose_notation(&text.clone());
+            } else {
+                self.notation = text.clone();
+            }
+        });
+        if let Some(err) = &self.notation_error {
+            ui.label(RichText::new(err.clone()).color(Color32::from_rgb(230, 80, 60)));
+        }
+        ui.separator();
+        let current = self.project.intensities();
+        egui::ScrollArea::vertical()
+            .id_salt("au list")
+            .max_height(ui.available_height() * 0.55)
+            .show(ui, |ui| {
+                for info in facs::catalogue() {
+                    let Some(au) = ActionUnit::new(info.number) else {
+                        continue;
+                    };
+                    let driven = info.kind == AuKind::Contraction && !self.table.row(au).is_empty();
+                    if !driven && !matches!(au.number(), 26 | 27 | 43 | 45) {
+                        continue;
+                    }
+                    ui.horizontal(|ui| {
+                        let selected = self.selected_au == Some(au);
+                        if ui
+                            .selectable_label(selected, format!("AU{} {}", au.number(), info.name))
+                            .clicked()
+                        {
+                            self.selected_au = Some(au);
+                        }
+                    });
+                    let mut both = current.get(au, facs::Laterality::Both);
+                    ui.horizontal(|ui| {
+                        let l = ui.label(format!("AU{} intensity", au.number()));
+                        let r = ui.add(egui::Slider::new(&mut both, 0.0..=1.0)).labelled_by(l.id);
+                        if r.changed() {
+                            let v = both;
+                            let before = self.project.clone();
+                            set_pose_value(&mut self.project, au, PoseSide::Both, v);
+                            if r.dragged() {
+                                // Live while dragging: one increment each move, recorded on release.
+                                self.after_change(&before, 1);
+                                self.history.record(before);
+                            } else {
+                                self.history.record(before.clone());
+                                self.after_change(&before, 4);
+                            }
+                        }
+                    });
+                }
+            });
+        ui.separator();
+        let Some(au) = self.selected_au else {
+            ui.label("Select an AU to edit its muscles.");
+            return;
+        };
+        ui.label(format!("AU {} drives:", au.number()));
+        let mut row = self.table.row(au).to_vec();
+        let mut changed = false;
+        for w in &mut row {
+            ui.horizontal(|ui| {
+                let l = ui.label(w.muscle.name());
+                let r = ui.add(egui::Slider::new(&mut w.weight, 0.0..=1.0)).labelled_by(l.id);
+                if r.drag_stopped() || (r.changed() && !r.dragged()) {
+                    changed = true;
+                }
+            });
+        }
+        if changed {
+            let mut table = self.table.clone();
+            table.set_row(au, row);
+            self.edit(|p| p.set_table(&table));
+        }
+    }
+
+    fn timeline_panel(&mut self, ui: &mut egui::Ui) {
+        let Some(tl) = self.timeline() else {
+            ui.horizontal(|ui| {
+                ui.label("No timeline.");
+                if ui.button("Import…").clicked() {
+                    self.prompt = Some((Prompt::ImportTimeline, String::new()));
+                }
+            });
+            return;
+        };
+        let duration = tl.duration();
+        ui.horizontal(|ui| {
+            if ui.button(if self.playing { "Pause" } else { "Play" }).clicked() {
+                self.playing = !self.playing;
+            }
+            let mut t = self.timeline_t;
+            let l = ui.label("Playhead s");
+            let r = ui
+                .add(egui::Slider::new(&mut t, 0.0..=duration.max(1.0e-3)).max_decimals(2))
+                .labelled_by(l.id);
+            if r.changed() {
+                self.playing = false;
+                self.scrub(t);
+            }
+            ui.label(format!(
+                "of {duration:.2} s, {} events, {} tracks",
+                tl.events.len(),
+                tl.tracks.len()
+            ));
+        });
+        if self.playing {
+            let dt = ui.input(|i| i.stable_dt as f64).min(0.1);
+            let next = self.timeline_t + dt;
+            self.scrub(if next > duration { 0.0 } else { next });
+            ui.ctx().request_repaint();
+        }
+    }
+
+    fn view_bar(&mut self, ui: &mut egui::Ui) {
+        let Some(v) = self.viewport.as_mut() else { return };
+        ui.horizontal(|ui| {
+            for view in View::ALL {
+                if ui.selectable_label(v.view == view, view.name()).clicked() {
+                    v.set_view(view);
+                }
+            }
+            ui.separator();
+            for style in FaceStyle::ALL {
+                if ui.selectable_label(v.style == style, style.name()).clicked() {
+                    v.style = style;
+                }
+            }
+            ui.separator();
+            let mut lm = v.show_landmarks();
+            if ui.checkbox(&mut lm, "Landmarks").changed() {
+                v.set_show_landmarks(lm);
+            }
+            let mut heat = v.heat == Heat::Displacement;
+            if ui.checkbox(&mut heat, "Heat map").changed() {
+                v.heat = if heat { Heat::Displacement } else { Heat::Off };
+            }
+        });
+    }
+}
+
+/// The notation of the project's pose (intensity letters where a value is one of A-E).
+fn project_notation(p: &Project) -> String {
+    p.intensities()
+        .to_au_set(&IntensityScale::default())
+        .map(|s| s.to_string())
+        .unwrap_or_default()
+}
+
+fn set_pose_value(p: &mut Project, au: ActionUnit, side: PoseSide, v: f32) {
+    p.pose.retain(|x| !(x.au == au.number() && x.side == side));
+    if v > 0.0 {
+        p.pose.push(PoseAu {
+            au: au.number(),
+            side,
+            value: v,
+        });
+    }
+}
+
+/// A new linear muscle on the right cheek (mirrored): from below the eye to the mouth corner.
+fn new_entry() -> MuscleEntry {
+    MuscleEntry {
+        muscle: Muscle::ZygomaticusMinor,
+        kind: LayoutKind::Linear,
+        origin: Some(Anchor {
+            at: vec![41],
+            offset: [-0.5, -1.0, -0.8],
+        }),
+        insertion: Some(Anchor {
+            at: vec![48],
+            offset: [0.0, 0.3, 0.0],
+        }),
+        centre: None,
+        semi_axes_cm: None,
+        normal: None,
+        arc_deg: None,
+        fibers: 2,
+        spread_cm: 0.5,
+        head_radius_cm: 0.45,
+        max_force: 0.5,
+        midline: false,
+        note: Some("added in the editor".into()),
+    }
+}
+
+impl eframe::App for EditorApp {
+    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+        let ctx = ui.ctx().clone();
+        self.poll();
+        self.shortcuts(&ctx);
+        egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
+        egui::Panel::left("muscles")
+            .default_size(260.0)
+            .show(ui, |ui| self.muscles_panel(ui));
+        egui::Panel::right("aus")
+            .default_size(280.0)
+            .show(ui, |ui| self.aus_panel(ui));
+        egui::Panel::bottom("timeline").show(ui, |ui| self.timeline_panel(ui));
+        egui::CentralPanel::default().show(ui, |ui| {
+            self.view_bar(ui);
+            let status = if self.busy() {
+                "solving…".to_string()
+            } else {
+                format!("solved ({} sweeps in the last increment)", self.last_sweeps)
+            };
+            ui.label(status);
+            match (&mut self.viewport, &self.pose, &self.render_state) {
+                (Some(v), Some(pose), Some(rs)) => {
+                    if let Err(e) = v.show(ui, rs, pose, self.pose_id, &self.rest) {
+                        self.message = Some(format!("viewport: {e}"));
+                    }
+                }
+                (_, _, None) => {
+                    ui.label("No wgpu device: the editor needs eframe's wgpu renderer.");
+                }
+                _ => {
+                    ui.label("Rigging the head…");
+                }
+            }
+        });
+        self.prompt_window(&ctx);
+        if self.busy() {
+            ctx.request_repaint();
+        }
+        self.take_screenshot(&ctx);
+    }
+}
+
+impl EditorApp {
+    /// With `--screenshot`: once the face is solved and drawn and a few frames have settled the
+    /// layout, asks for a screenshot, saves it as PNG and closes the window.
+    fn take_screenshot(&mut self, ctx: &egui::Context) {
+        let Some(path) = self.screenshot.clone() else { return };
+        let drawn = self.viewport.as_ref().is_some_and(|v| v.frames_drawn > 0);
+        if self.busy() || !drawn {
+            self.idle_frames = 0;
+            ctx.request_repaint();
+            return;
+        }
+        self.idle_frames += 1;
+        if self.idle_frames == 3 {
+            let c = ctx.clone();
+            ctx.request_screenshot(move |image| {
+                let [w, h] = image.size;
+                let pixels: Vec<u8> = image.pixels.iter().flat_map(|p| p.to_array()).collect();
+                let saved = image::RgbaImage::from_raw(w as u32, h as u32, pixels)
+                    .ok_or_else(|| "the screenshot has the wrong size".to_string())
+                    .and_then(|img| tension_render::save_png_atomic(&img, &path).map_err(|e| e.to_string()));
+                match saved {
+                    Ok(()) => eprintln!("editor: saved the window to {}", path.display()),
+                    Err(e) => {
+                        eprintln!("editor: error: {}: {e}", path.display());
+                        std::process::exit(1);
+                    }
+                }
+                c.send_viewport_cmd(egui::ViewportCommand::Close);
+                c.request_repaint();
+            });
+        }
+        ctx.request_repaint();
+    }
+}

@@ -1,0 +1,15 @@
+//! The interactive muscle-authoring app: paint and tune muscles, try AUs, scrub timelines.
+//!
+//! A library with a thin binary (`cargo run --release --bin editor`), so the app embeds and its
+//! tests drive it through egui's accessibility tree. The face is solved on its own thread
+//! ([`poser`]) by the CPU reference solver and drawn by `tension-render` straight into a texture on
+//! egui's wgpu device ([`viewport`]); the project (head, layout, AU table, pose, timeline) is one
+//! JSON file ([`project`]) whose layout and table are what `animate --layout --table` reads.
+
+pub mod app;
+pub mod poser;
+pub mod project;
+pub mod viewport;
+
+pub use app::{EDITOR_RESOLUTION, EditorApp, EditorOptions};
+pub use project::{HeadChoice, History, PROJECT_FORMAT, Project, ProjectError};

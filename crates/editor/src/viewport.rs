@@ -1,0 +1,258 @@
+//! The 3D view: the face drawn by `tension-render` into a texture on egui's own wgpu device (no
+//! read-back to the CPU), shown as an egui image; orbit, pan and zoom with the mouse.
+
+use egui::{Sense, Vec2};
+use face::Face;
+use face_render::{FaceAssets, FacePose, FaceRenderer, FaceStyle, View};
+use glam::{UVec2, Vec3};
+use tension_render::{Camera, RenderConfig, RenderError};
+
+/// How the camera is turned, moved and zoomed away from a view preset.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Orbit {
+    /// Turn about the vertical axis, radians (positive: the nose towards the image's right).
+    pub yaw: f32,
+    /// Turn about the horizontal axis, radians (positive: the chin towards the viewer).
+    pub pitch: f32,
+    /// Distance over the preset's (below 1 is closer).
+    pub zoom: f32,
+    /// Shift of the target across the view, in units of the camera's distance.
+    pub pan: [f32; 2],
+}
+
+impl Default for Orbit {
+    fn default() -> Self {
+        Orbit {
+            yaw: 0.0,
+            pitch: 0.0,
+            zoom: 1.0,
+            pan: [0.0, 0.0],
+        }
+    }
+}
+
+impl Orbit {
+    /// The preset camera `base` turned, zoomed and moved by this orbit.
+    pub fn camera(&self, base: Camera) -> Camera {
+        let mut c = base.rotated(self.pitch, self.yaw, 0.0);
+        let d = c.distance();
+        let zoom = self.zoom.clamp(0.05, 20.0);
+        let dir = c.eye - c.target;
+        c.eye = c.target + dir * zoom;
+        let shift = (c.right() * self.pan[0] + c.image_up() * self.pan[1]) * d;
+        c.eye += shift;
+        c.target += shift;
+        c.near = (c.near * zoom).max(1.0e-3);
+        c.far = (c.far * zoom).max(c.near * 2.0);
+        c
+    }
+
+    /// Applies a mouse drag of `delta` points over a view of `height` points: the primary button
+    /// orbits, the secondary (or with shift) pans.
+    pub fn drag(&mut self, delta: Vec2, height: f32, pan: bool) {
+        let h = height.max(1.0);
+        if pan {
+            self.pan[0] -= delta.x / h * self.zoom;
+            self.pan[1] += delta.y / h * self.zoom;
+        } else {
+            self.yaw += delta.x / h * std::f32::consts::PI;
+            self.pitch = (self.pitch + delta.y / h * std::f32::consts::PI).clamp(-1.5, 1.5);
+        }
+    }
+
+    /// Applies a scroll of `lines` (positive: away from the user, zooming in).
+    pub fn scroll(&mut self, lines: f32) {
+        self.zoom = (self.zoom * (-lines * 0.1).exp()).clamp(0.1, 10.0);
+    }
+}
+
+/// What the skin is coloured by.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Heat {
+    /// Its own colours.
+    #[default]
+    Off,
+    /// How far each point moved from rest (blue still, red the most).
+    Displacement,
+}
+
+/// A heat colour for `t` in [0, 1]: blue, cyan, green, yellow, red.
+pub fn heat_color(t: f32) -> [f32; 3] {
+    let t = t.clamp(0.0, 1.0) * 4.0;
+    let stops = [
+        [0.05, 0.1, 0.6],
+        [0.0, 0.7, 0.9],
+        [0.1, 0.8, 0.2],
+        [0.95, 0.85, 0.1],
+        [0.85, 0.1, 0.05],
+    ];
+    let i = (t.floor() as usize).min(3);
+    let f = t - i as f32;
+    let (a, b) = (stops[i], stops[i + 1]);
+    [
+        a[0] + (b[0] - a[0]) * f,
+        a[1] + (b[1] - a[1]) * f,
+        a[2] + (b[2] - a[2]) * f,
+    ]
+}
+
+/// Per-vertex heat colours of how far `skin` moved from `rest`, scaled to the largest move.
+pub fn displacement_colors(rest: &[Vec3], skin: &[Vec3]) -> Vec<[f32; 3]> {
+    let d: Vec<f32> = rest.iter().zip(skin).map(|(a, b)| (*b - *a).length()).collect();
+    let max = d.iter().copied().fold(0.0f32, f32::max).max(1.0e-6);
+    d.iter().map(|&v| heat_color(v / max)).collect()
+}
+
+/// The viewport's renderer, its texture in egui and the camera controls.
+pub struct Viewport {
+    renderer: FaceRenderer,
+    texture: Option<egui::TextureId>,
+    /// The view preset the orbit starts from.
+    pub view: View,
+    /// How the face is drawn.
+    pub style: FaceStyle,
+    /// The camera's offsets from the preset.
+    pub orbit: Orbit,
+    /// What the skin is coloured by.
+    pub heat: Heat,
+    drawn: Option<DrawnKey>,
+    /// Frames drawn (for tests and the status line).
+    pub frames_drawn: u64,
+}
+
+/// What the last drawn frame showed, to skip drawing an unchanged one.
+#[derive(Clone, Debug, PartialEq)]
+struct DrawnKey {
+    size: UVec2,
+    view: View,
+    style: FaceStyle,
+    orbit: Orbit,
+    heat: Heat,
+    landmarks: bool,
+    pose: u64,
+}
+
+impl Viewport {
+    /// A viewport for `face` drawing on `device`.
+    pub fn new(
+        face: &Face,
+        assets: FaceAssets,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+    ) -> Result<Viewport, RenderError> {
+        let config = RenderConfig {
+            width: 640,
+            height: 640,
+            msaa: true,
+        };
+        let renderer = FaceRenderer::with_device(face, assets, config, device.clone(), queue.clone())?;
+        Ok(Viewport {
+            renderer,
+            texture: None,
+            view: View::Front,
+            style: FaceStyle::Shaded,
+            orbit: Orbit::default(),
+            heat: Heat::Off,
+            drawn: None,
+            frames_drawn: 0,
+        })
+    }
+
+    /// Whether the landmarks are drawn.
+    pub fn show_landmarks(&self) -> bool {
+        self.renderer.show_landmarks
+    }
+
+    /// Draws the landmarks or not.
+    pub fn set_show_landmarks(&mut self, on: bool) {
+        self.renderer.show_landmarks = on;
+    }
+
+    /// Resets the camera to the preset `view`.
+    pub fn set_view(&mut self, view: View) {
+        self.view = view;
+        self.orbit = Orbit::default();
+    }
+
+    /// The camera now.
+    pub fn camera(&self) -> Camera {
+        self.orbit.camera(self.renderer.camera(self.view))
+    }
+
+    /// Shows the face posed as `pose` (`pose_id` changes when it does) in the space left in
+    /// `ui`, drawing a new frame only when something changed; handles the mouse.
+    pub fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        render_state: &egui_wgpu::RenderState,
+        pose: &FacePose,
+        pose_id: u64,
+        rest: &[Vec3],
+    ) -> Result<egui::Response, RenderError> {
+        let avail = ui.available_size().max(Vec2::splat(16.0));
+        let ppp = ui.ctx().pixels_per_point();
+        let size = UVec2::new(
+            ((avail.x * ppp).round() as u32).clamp(16, 4096),
+            ((avail.y * ppp).round() as u32).clamp(16, 4096),
+        );
+        let key = DrawnKey {
+            size,
+            view: self.view,
+            style: self.style,
+            orbit: self.orbit,
+            heat: self.heat,
+            landmarks: self.renderer.show_landmarks,
+            pose: pose_id,
+        };
+        if self.drawn.as_ref() != Some(&key) {
+            let resized = self.renderer.size() != size;
+            if resized {
+                self.renderer.resize(size.x, size.y)?;
+            }
+            self.renderer.skin_colors = match self.heat {
+                Heat::Off => None,
+                Heat::Displacement if rest.len() == pose.skin.len() => Some(displacement_colors(rest, &pose.skin)),
+                Heat::Displacement => None,
+            };
+            let camera = self.camera();
+            self.renderer.render_pose_to_texture(pose, &camera, self.style)?;
+            let view = self.renderer.texture_view();
+            let mut egui_renderer = render_state.renderer.write();
+            match self.texture {
+                Some(id) if resized => egui_renderer.update_egui_texture_from_wgpu_texture(
+                    &render_state.device,
+                    view,
+                    wgpu::FilterMode::Linear,
+                    id,
+                ),
+                Some(_) => {}
+                None => {
+                    self.texture = Some(egui_renderer.register_native_texture(
+                        &render_state.device,
+                        view,
+                        wgpu::FilterMode::Linear,
+                    ));
+                }
+            }
+            self.drawn = Some(key);
+            self.frames_drawn += 1;
+        }
+        let Some(id) = self.texture else {
+            return Ok(ui.label("no image"));
+        };
+        let image =
+            egui::Image::new((id, Vec2::new(size.x as f32 / ppp, size.y as f32 / ppp))).sense(Sense::click_and_drag());
+        let response = ui.add(image);
+        if response.dragged() {
+            let pan = response.dragged_by(egui::PointerButton::Secondary) || ui.input(|i| i.modifiers.shift);
+            self.orbit.drag(response.drag_delta(), avail.y, pan);
+        }
+        if response.hovered() {
+            let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+            if scroll != 0.0 {
+                self.orbit.scroll(scroll / 50.0);
+            }
+        }
+        Ok(response)
+    }
+}

@@ -1,0 +1,238 @@
+//! The editor driven through its accessibility tree (egui_kittest), drawn on a wgpu device
+//! (lavapipe in CI): the notation box, AU sliders, the AU table, muscles, undo and redo, saving
+//! and reopening, and the viewport's image.
+
+use editor::{EditorApp, EditorOptions, Project};
+use egui::accesskit::Role;
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+
+/// Vertex count of the test head: small, so each pose solves in a moment in a debug build.
+const RESOLUTION: usize = 2_000;
+
+fn gpu_available() -> bool {
+    let ok = tension_render_probe();
+    if !ok {
+        assert!(
+            std::env::var_os("TENSION_REQUIRE_GPU").is_none(),
+            "TENSION_REQUIRE_GPU is set but no wgpu adapter (lavapipe) is available"
+        );
+        eprintln!("skipped: no wgpu adapter (install mesa-vulkan-drivers for lavapipe)");
+    }
+    ok
+}
+
+fn tension_render_probe() -> bool {
+    tension_render::Renderer::new(tension_render::RenderConfig {
+        width: 8,
+        height: 8,
+        msaa: false,
+    })
+    .is_ok()
+}
+
+fn harness(project: Option<std::path::PathBuf>) -> Harness<'static, EditorApp> {
+    let options = EditorOptions {
+        project,
+        resolution: Some(RESOLUTION),
+        screenshot: None,
+    };
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .wgpu()
+        .build_eframe(move |cc| EditorApp::new(cc, options));
+    settle(&mut h);
+    h
+}
+
+/// Steps the UI until the solver has finished every edit (bounded, so a hang fails the test).
+fn settle(h: &mut Harness<'static, EditorApp>) {
+    for _ in 0..20_000 {
+        h.step();
+        if !h.state().busy() {
+            h.step();
+            h.step();
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    panic!("the solver did not finish");
+}
+
+fn skin_moved(app: &EditorApp) -> f32 {
+    let pose = app.pose().expect("a pose");
+    app.rest()
+        .iter()
+        .zip(&pose.skin)
+        .map(|(a, b)| (*b - *a).length())
+        .fold(0.0, f32::max)
+}
+
+fn type_notation(h: &mut Harness<'static, EditorApp>, text: &str) {
+    let field = h.get_by_role_and_label(Role::TextInput, "Notation");
+    field.focus();
+    field.type_text(text);
+    h.run_steps(2);
+    h.get_by_label("Pose").click();
+    h.run_steps(2);
+    settle(h);
+}
+
+#[test]
+fn a_bad_notation_shows_its_error_where_it_is_and_a_good_one_poses_the_face() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    assert!(skin_moved(h.state()) < 1.0e-4, "the new face starts at rest");
+    type_notation(&mut h, "12X");
+    let err = h.state().notation_error().expect("an error for 12X").to_string();
+    assert!(
+        err.contains("12X") || err.contains("byte 0"),
+        "error names the term: {err}"
+    );
+    assert!(
+        h.query_by_label_contains(&err).is_some(),
+        "the error is shown in the window: {err}"
+    );
+    assert!(skin_moved(h.state()) < 1.0e-4, "a bad notation moves nothing");
+
+    // Replace the text with a smile.
+    let field = h.get_by_role_and_label(Role::TextInput, "Notation");
+    field.focus();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    type_notation(&mut h, "12E");
+    assert!(h.state().notation_error().is_none());
+    let app = h.state();
+    let pose = app.pose().expect("pose");
+    // The mouth corners rise (landmarks 48 and 54, y up).
+    let rest_lm = app.rest_landmarks();
+    for k in [48, 54] {
+        assert!(
+            pose.landmarks[k].y - rest_lm[k].y > 0.1,
+            "landmark {k} rose {} cm",
+            pose.landmarks[k].y - rest_lm[k].y
+        );
+    }
+    assert_eq!(app.project().pose.len(), 1);
+}
+
+#[test]
+fn an_au_slider_and_its_table_magnitudes_move_the_face() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    h.get_by_role_and_label(Role::Slider, "AU4 intensity")
+        .set_value_accesskit(1.0);
+    h.run_steps(2);
+    settle(&mut h);
+    let full = skin_moved(h.state());
+    assert!(full > 0.05, "4E moves the brows: {full} cm");
+    // Select AU 4 and turn its corrugator down to nothing: the brows move less.
+    h.get_by_label("AU4 Brow Lowerer").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "corrugator_supercilii")
+        .set_value_accesskit(0.0);
+    h.run_steps(2);
+    settle(&mut h);
+    let weaker = skin_moved(h.state());
+    assert!(
+        weaker < 0.8 * full,
+        "without the corrugator 4E moves {weaker} cm (with it {full})"
+    );
+    let table = h.state().project().table().expect("table");
+    assert_eq!(
+        table.row(facs::ActionUnit::new(4).expect("AU 4"))[0].weight,
+        0.0,
+        "the table row is edited"
+    );
+}
+
+#[test]
+fn undo_and_redo_step_through_edits_and_a_new_muscle_moves_the_skin() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    let n0 = h.state().project().layout.muscles.len();
+    h.get_by_label("New muscle").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().project().layout.muscles.len(), n0 + 1);
+    // Its contraction slider pulls the skin.
+    h.get_by_role_and_label(Role::Slider, "Contraction")
+        .set_value_accesskit(1.0);
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(skin_moved(h.state()) > 0.02, "the new muscle moves the skin");
+
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(
+        h.state().project().layout.muscles.len(),
+        n0,
+        "undo removes the new muscle"
+    );
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().project().layout.muscles.len(), n0 + 1, "redo brings it back");
+}
+
+#[test]
+fn a_saved_project_reopens_with_everything_and_bad_files_say_why() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("smile.tension.json");
+    let mut h = harness(None);
+    type_notation(&mut h, "R12D+6B");
+    h.state_mut().edit(|p| p.layout.muscles[0].max_force *= 1.5);
+    settle(&mut h);
+    assert!(h.state().is_dirty());
+    h.state_mut().save_to(&path);
+    assert!(!h.state().is_dirty(), "saved: {:?}", h.state().message());
+    let saved = h.state().project().clone();
+    drop(h);
+
+    let h2 = harness(Some(path.clone()));
+    assert_eq!(h2.state().project(), &saved, "the reopened project is the saved one");
+    assert!(skin_moved(h2.state()) > 0.05, "and its pose is posed again");
+    assert_eq!(Project::load(&path).expect("load"), saved);
+
+    // A damaged file is refused with its place; the file is left as it was.
+    std::fs::write(&path, "{\"format\": \"tension-editor-project/1\", \"head\": 3}").expect("write");
+    let e = Project::load(&path).expect_err("bad project");
+    assert!(e.to_string().contains("line 1"), "{e}");
+}
+
+#[test]
+fn the_viewport_draws_the_face_on_the_gpu() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    let image = h.render().expect("render the window");
+    // The middle of the window (the viewport) holds skin: warm, lit pixels, not the dark
+    // background or a blank frame.
+    let (w, hgt) = (image.width(), image.height());
+    let mut skin = 0usize;
+    let mut total = 0usize;
+    for y in (hgt / 3..2 * hgt / 3).step_by(4) {
+        for x in (2 * w / 5..3 * w / 5).step_by(4) {
+            let p = image.get_pixel(x, y).0;
+            total += 1;
+            if p[0] as i32 > p[2] as i32 + 25 && p[0] > 120 {
+                skin += 1;
+            }
+        }
+    }
+    assert!(
+        skin * 3 > total,
+        "{skin} of {total} pixels in the viewport's middle are skin-coloured"
+    );
+}

@@ -1,0 +1,65 @@
+//! The real window under Xvfb: `editor --screenshot` opens it on a virtual X display, draws the
+//! default head through eframe's wgpu renderer (lavapipe in CI), saves the window and closes; the
+//! picture must hold a drawn face, not a blank or an error frame.
+
+use std::process::Command;
+
+fn have(tool: &str) -> bool {
+    Command::new("sh")
+        .args(["-c", &format!("command -v {tool}")])
+        .output()
+        .is_ok_and(|o| o.status.success())
+}
+
+#[test]
+fn the_window_under_xvfb_shows_the_face() {
+    if !have("xvfb-run") {
+        assert!(
+            std::env::var_os("TENSION_REQUIRE_GPU").is_none(),
+            "TENSION_REQUIRE_GPU is set but xvfb-run is missing (apt-get install xvfb xauth)"
+        );
+        eprintln!("skipped: xvfb-run is not installed");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let shot = dir.path().join("window.png");
+    let out = Command::new("xvfb-run")
+        .args(["-a", "-s", "-screen 0 1280x800x24"])
+        .arg(env!("CARGO_BIN_EXE_editor"))
+        .args(["--resolution", "2000", "--screenshot"])
+        .arg(&shot)
+        // X11 only: no Wayland compositor on a virtual display.
+        .env_remove("WAYLAND_DISPLAY")
+        .env("WINIT_UNIX_BACKEND", "x11")
+        .output()
+        .expect("run xvfb-run");
+    let log = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.status.success(), "editor under Xvfb failed: {log}");
+    let img = image::open(&shot).expect("the screenshot is a PNG").to_rgba8();
+    assert!(
+        img.width() >= 640 && img.height() >= 400,
+        "window {}x{}",
+        img.width(),
+        img.height()
+    );
+    // The viewport sits between the side panels: its middle holds lit skin.
+    let (w, h) = (img.width(), img.height());
+    let (mut skin, mut total) = (0usize, 0usize);
+    for y in (h / 3..2 * h / 3).step_by(4) {
+        for x in (2 * w / 5..3 * w / 5).step_by(4) {
+            let p = img.get_pixel(x, y).0;
+            total += 1;
+            if p[0] as i32 > p[2] as i32 + 25 && p[0] > 120 {
+                skin += 1;
+            }
+        }
+    }
+    assert!(
+        skin * 3 > total,
+        "{skin} of {total} pixels of the window's middle are skin: {log}"
+    );
+}
