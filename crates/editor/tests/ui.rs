@@ -3,6 +3,8 @@
 //! and reopening, and the viewport's image.
 
 use editor::{EditorApp, EditorOptions, Project};
+mod common;
+
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
@@ -217,20 +219,8 @@ fn the_viewport_draws_the_face_on_the_gpu() {
     }
     let mut h = harness(None);
     let image = h.render().expect("render the window");
-    // The middle of the window (the viewport) holds skin: warm, lit pixels, not the dark
-    // background or a blank frame.
-    let (w, hgt) = (image.width(), image.height());
-    let mut skin = 0usize;
-    let mut total = 0usize;
-    for y in (hgt / 3..2 * hgt / 3).step_by(4) {
-        for x in (2 * w / 5..3 * w / 5).step_by(4) {
-            let p = image.get_pixel(x, y).0;
-            total += 1;
-            if p[0] as i32 > p[2] as i32 + 25 && p[0] > 120 {
-                skin += 1;
-            }
-        }
-    }
+    // The middle of the window (the viewport) holds skin, not the background or a blank frame.
+    let (skin, total) = common::skin_in_middle(&image);
     assert!(
         skin * 3 > total,
         "{skin} of {total} pixels in the viewport's middle are skin-coloured"

@@ -2,6 +2,8 @@
 //! default head through eframe's wgpu renderer (lavapipe in CI), saves the window and closes; the
 //! picture must hold a drawn face, not a blank or an error frame.
 
+mod common;
+
 use std::process::Command;
 
 fn have(tool: &str) -> bool {
@@ -47,17 +49,7 @@ fn the_window_under_xvfb_shows_the_face() {
         img.height()
     );
     // The viewport sits between the side panels: its middle holds lit skin.
-    let (w, h) = (img.width(), img.height());
-    let (mut skin, mut total) = (0usize, 0usize);
-    for y in (h / 3..2 * h / 3).step_by(4) {
-        for x in (2 * w / 5..3 * w / 5).step_by(4) {
-            let p = img.get_pixel(x, y).0;
-            total += 1;
-            if p[0] as i32 > p[2] as i32 + 25 && p[0] > 120 {
-                skin += 1;
-            }
-        }
-    }
+    let (skin, total) = common::skin_in_middle(&img);
     assert!(
         skin * 3 > total,
         "{skin} of {total} pixels of the window's middle are skin: {log}"
