@@ -24,6 +24,8 @@ pub struct EditorOptions {
     /// Save a screenshot of the window here once the face is rigged, posed and drawn, then close
     /// (for CI and documentation).
     pub screenshot: Option<PathBuf>,
+    /// Where an untitled project is autosaved (default [`default_autosave_dir`]).
+    pub autosave_dir: Option<PathBuf>,
 }
 
 /// Default vertex count of the default head in the editor (posed live on the CPU).
@@ -66,6 +68,40 @@ pub struct EditorApp {
     confirm_discard: Option<Prompt>,
     screenshot: Option<PathBuf>,
     idle_frames: u32,
+    /// The project as last autosaved.
+    autosaved: Option<Project>,
+    /// When it was (the UI's clock, seconds).
+    autosaved_at: f64,
+    /// Where an untitled project is autosaved.
+    autosave_dir: PathBuf,
+    /// An autosave newer than the file, found at start, that the user may recover.
+    recovery: Option<Project>,
+}
+
+/// How often unsaved changes are autosaved, seconds.
+pub const AUTOSAVE_SECONDS: f64 = 30.0;
+
+/// Where the autosave of the project at `path` goes: beside it as `<name>.autosave` (so a crash
+/// leaves the edits next to the file they belong to); for an untitled project in `untitled_dir`
+/// as `untitled.tension-autosave.json`.
+pub fn autosave_path(path: Option<&Path>, untitled_dir: &Path) -> PathBuf {
+    match path {
+        Some(p) => {
+            let mut name = p.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+            name.push(".autosave");
+            p.with_file_name(name)
+        }
+        None => untitled_dir.join("untitled.tension-autosave.json"),
+    }
+}
+
+/// The folder an untitled project is autosaved in by default: `TENSION_EDITOR_AUTOSAVE_DIR`, or
+/// the home folder, or the temporary folder.
+pub fn default_autosave_dir() -> PathBuf {
+    std::env::var_os("TENSION_EDITOR_AUTOSAVE_DIR")
+        .or_else(|| std::env::var_os("HOME"))
+        .map(PathBuf::from)
+        .unwrap_or_else(std::env::temp_dir)
 }
 
 fn load_head(choice: &HeadChoice, base: Option<&Path>) -> Result<HeadSource, String> {
@@ -111,7 +147,8 @@ impl EditorApp {
             },
             None => (Self::fallback_project(options.resolution), None),
         };
-        let mut app = Self::with_project(project, path, cc.wgpu_render_state.clone());
+        let dir = options.autosave_dir.clone().unwrap_or_else(default_autosave_dir);
+        let mut app = Self::with_project(project, path, cc.wgpu_render_state.clone(), dir);
         if message.is_some() {
             app.message = message;
         }
@@ -126,11 +163,13 @@ impl EditorApp {
         })
     }
 
-    /// The app on `project` (saved at `path`), drawing with `render_state` when given.
+    /// The app on `project` (saved at `path`), drawing with `render_state` when given, autosaving
+    /// an untitled project in `autosave_dir`.
     pub fn with_project(
         project: Project,
         path: Option<PathBuf>,
         render_state: Option<egui_wgpu::RenderState>,
+        autosave_dir: PathBuf,
     ) -> EditorApp {
         let base = path.as_deref().and_then(Path::parent).map(Path::to_path_buf);
         let mut message = None;
@@ -179,7 +218,17 @@ impl EditorApp {
             confirm_discard: None,
             screenshot: None,
             idle_frames: 0,
+            autosaved: None,
+            autosaved_at: 0.0,
+            autosave_dir,
+            recovery: None,
         };
+        // Edits a crash left behind: an autosave that reads and differs from the file.
+        if let Ok(found) = Project::load(&autosave_path(app.path.as_deref(), &app.autosave_dir))
+            && found != app.project
+        {
+            app.recovery = Some(found);
+        }
         app.request_pose(4);
         app
     }
@@ -344,6 +393,9 @@ impl EditorApp {
     pub fn save_to(&mut self, path: &Path) {
         match self.project.save(path) {
             Ok(()) => {
+                // Saved: the autosaves of the old and the new name are spent.
+                let _ = std::fs::remove_file(autosave_path(self.path.as_deref(), &self.autosave_dir));
+                let _ = std::fs::remove_file(autosave_path(Some(path), &self.autosave_dir));
                 self.path = Some(path.to_path_buf());
                 self.saved = Some(self.project.clone());
                 self.message = Some(format!("saved {}", path.display()));
@@ -352,12 +404,79 @@ impl EditorApp {
         }
     }
 
+    /// Writes the unsaved project to its autosave file now (atomically), if it changed since the
+    /// last autosave; the window does this every [`AUTOSAVE_SECONDS`].
+    pub fn autosave_now(&mut self) {
+        if !self.is_dirty() || self.autosaved.as_ref() == Some(&self.project) {
+            return;
+        }
+        match self
+            .project
+            .save(&autosave_path(self.path.as_deref(), &self.autosave_dir))
+        {
+            Ok(()) => self.autosaved = Some(self.project.clone()),
+            Err(e) => self.message = Some(format!("autosave: {e}")),
+        }
+    }
+
+    /// Whether an autosave with unsaved edits was found when the project opened.
+    pub fn recovery_available(&self) -> bool {
+        self.recovery.is_some()
+    }
+
+    /// Takes the found autosave's edits in (as one undoable edit), or discards them (and the file).
+    pub fn recover(&mut self, accept: bool) {
+        let Some(found) = self.recovery.take() else { return };
+        if accept {
+            self.edit(|p| *p = found);
+        } else {
+            let _ = std::fs::remove_file(autosave_path(self.path.as_deref(), &self.autosave_dir));
+        }
+    }
+
+    fn autosave_tick(&mut self, ctx: &egui::Context) {
+        let now = ctx.input(|i| i.time);
+        if now - self.autosaved_at >= AUTOSAVE_SECONDS {
+            self.autosaved_at = now;
+            if self.recovery.is_none() {
+                self.autosave_now();
+            }
+        }
+    }
+
+    fn recovery_window(&mut self, ctx: &egui::Context) {
+        if self.recovery.is_none() {
+            return;
+        }
+        let mut answer = None;
+        egui::Window::new("Recover unsaved changes")
+            .collapsible(false)
+            .show(ctx, |ui| {
+                ui.label(format!(
+                    "{} holds changes that were not saved (the editor closed without saving). Recover them?",
+                    autosave_path(self.path.as_deref(), &self.autosave_dir).display()
+                ));
+                ui.horizontal(|ui| {
+                    if ui.button("Recover").clicked() {
+                        answer = Some(true);
+                    }
+                    if ui.button("Discard them").clicked() {
+                        answer = Some(false);
+                    }
+                });
+            });
+        if let Some(a) = answer {
+            self.recover(a);
+        }
+    }
+
     /// Opens the project at `path` in place of this one (the head is rigged again).
     pub fn open(&mut self, path: &Path) {
         match Project::load(path) {
             Ok(project) => {
                 let rs = self.render_state.take();
-                *self = EditorApp::with_project(project, Some(path.to_path_buf()), rs);
+                let dir = self.autosave_dir.clone();
+                *self = EditorApp::with_project(project, Some(path.to_path_buf()), rs, dir);
             }
             Err(e) => self.message = Some(e.to_string()),
         }
@@ -481,7 +600,8 @@ impl EditorApp {
 
     fn new_project(&mut self) {
         let rs = self.render_state.take();
-        *self = EditorApp::with_project(Self::fallback_project(None), None, rs);
+        let dir = self.autosave_dir.clone();
+        *self = EditorApp::with_project(Self::fallback_project(None), None, rs, dir);
     }
 
     fn prompt_window(&mut self, ctx: &egui::Context) {
@@ -883,6 +1003,8 @@ impl eframe::App for EditorApp {
             }
         });
         self.prompt_window(&ctx);
+        self.recovery_window(&ctx);
+        self.autosave_tick(&ctx);
         if self.busy() {
             ctx.request_repaint();
         }

@@ -11,5 +11,5 @@ pub mod poser;
 pub mod project;
 pub mod viewport;
 
-pub use app::{EDITOR_RESOLUTION, EditorApp, EditorOptions};
+pub use app::{AUTOSAVE_SECONDS, EDITOR_RESOLUTION, EditorApp, EditorOptions, autosave_path, default_autosave_dir};
 pub use project::{HeadChoice, History, PROJECT_FORMAT, Project, ProjectError};

@@ -33,11 +33,13 @@ fn tension_render_probe() -> bool {
     .is_ok()
 }
 
-fn harness(project: Option<std::path::PathBuf>) -> Harness<'static, EditorApp> {
+/// The editor on `project` (or a new one), autosaving untitled work in `autosave_dir`.
+fn harness_in(project: Option<std::path::PathBuf>, autosave_dir: &std::path::Path) -> Harness<'static, EditorApp> {
     let options = EditorOptions {
         project,
         resolution: Some(RESOLUTION),
         screenshot: None,
+        autosave_dir: Some(autosave_dir.to_path_buf()),
     };
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
@@ -45,6 +47,13 @@ fn harness(project: Option<std::path::PathBuf>) -> Harness<'static, EditorApp> {
         .build_eframe(move |cc| EditorApp::new(cc, options));
     settle(&mut h);
     h
+}
+
+/// The editor with its untitled autosaves in a fresh folder of its own (the folder lives as long
+/// as the test process, so no test sees another's).
+fn harness(project: Option<std::path::PathBuf>) -> Harness<'static, EditorApp> {
+    let dir = tempfile::tempdir().expect("temp dir").keep();
+    harness_in(project, &dir)
 }
 
 /// Steps the UI until the solver has finished every edit (bounded, so a hang fails the test).
@@ -225,4 +234,38 @@ fn the_viewport_draws_the_face_on_the_gpu() {
         skin * 3 > total,
         "{skin} of {total} pixels in the viewport's middle are skin-coloured"
     );
+}
+
+#[test]
+fn edits_left_by_a_crash_are_offered_back_from_the_autosave() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("face.tension.json");
+    let mut h = harness(None);
+    h.state_mut().save_to(&path);
+    let saved = h.state().project().clone();
+    type_notation(&mut h, "4E");
+    h.state_mut().autosave_now();
+    let edited = h.state().project().clone();
+    assert_ne!(edited, saved);
+    assert!(
+        editor::autosave_path(Some(&path), dir.path()).exists(),
+        "the autosave is beside the project"
+    );
+    // The editor goes away without saving (as in a crash).
+    drop(h);
+
+    let mut h = harness(Some(path.clone()));
+    assert_eq!(h.state().project(), &saved, "the file itself is untouched");
+    assert!(h.state().recovery_available(), "the unsaved edits are offered");
+    h.get_by_label("Recover").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().project().pose, edited.pose, "the edits are back");
+    assert!(h.state().is_dirty(), "and not yet saved");
+    // Saving spends the autosave.
+    h.state_mut().save_to(&path);
+    assert!(!editor::autosave_path(Some(&path), dir.path()).exists());
 }

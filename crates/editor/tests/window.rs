@@ -33,6 +33,8 @@ fn the_window_under_xvfb_shows_the_face() {
         // X11 only: no Wayland compositor on a virtual display.
         .env_remove("WAYLAND_DISPLAY")
         .env("WINIT_UNIX_BACKEND", "x11")
+        // Untitled autosaves (none in a run this short) stay out of the home folder.
+        .env("TENSION_EDITOR_AUTOSAVE_DIR", dir.path())
         .output()
         .expect("run xvfb-run");
     let log = format!(

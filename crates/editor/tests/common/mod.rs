@@ -3,7 +3,7 @@
 /// Of the pixels sampled (every 4th) in the middle of a picture of the window, where the viewport
 /// sits between the side panels, how many are lit skin (warm: red well above blue, and bright),
 /// and how many were sampled. A blank, an error frame or the grey background has none.
-pub fn skin_in_middle(img: &image::RgbaImage) -> (usize, usize) {
+pub(crate) fn skin_in_middle(img: &image::RgbaImage) -> (usize, usize) {
     let (w, h) = (img.width(), img.height());
     let (mut skin, mut total) = (0usize, 0usize);
     for y in (h / 3..2 * h / 3).step_by(4) {
