@@ -37,6 +37,7 @@ enum Prompt {
     Open,
     SaveAs,
     ImportTimeline,
+    ExportPng,
 }
 
 /// The editor application.
@@ -482,6 +483,18 @@ impl EditorApp {
         }
     }
 
+    /// Saves the view as it is drawn now (size, camera, style) as a PNG at `path`.
+    pub fn export_png(&mut self, path: &Path) {
+        let result = match (&mut self.viewport, &self.pose) {
+            (Some(v), Some(pose)) => v.export_png(pose, &self.rest, path).map_err(|e| e.to_string()),
+            _ => Err("nothing is drawn yet".to_string()),
+        };
+        self.message = Some(match result {
+            Ok(()) => format!("exported {}", path.display()),
+            Err(e) => format!("{}: {e}", path.display()),
+        });
+    }
+
     /// Imports a facs JSON timeline or an OpenFace CSV into the project.
     pub fn import_timeline(&mut self, path: &Path) {
         match facs::load_timeline(path, &IntensityScale::default()) {
@@ -566,6 +579,10 @@ impl EditorApp {
                     self.prompt = Some((Prompt::ImportTimeline, String::new()));
                     ui.close();
                 }
+                if ui.button("Export PNG…").clicked() {
+                    self.prompt = Some((Prompt::ExportPng, "frame.png".into()));
+                    ui.close();
+                }
             });
             ui.menu_button("Edit", |ui| {
                 if ui
@@ -632,6 +649,7 @@ impl EditorApp {
             Prompt::Open => "Open project",
             Prompt::SaveAs => "Save project as",
             Prompt::ImportTimeline => "Import timeline (facs JSON or OpenFace CSV)",
+            Prompt::ExportPng => "Export the view as PNG",
         };
         let mut done = None;
         egui::Window::new(title).collapsible(false).show(ctx, |ui| {
@@ -657,6 +675,7 @@ impl EditorApp {
                     Prompt::Open => self.open(&path),
                     Prompt::SaveAs => self.save_to(&path),
                     Prompt::ImportTimeline => self.import_timeline(&path),
+                    Prompt::ExportPng => self.export_png(&path),
                 }
             }
             Some(false) => self.prompt = None,

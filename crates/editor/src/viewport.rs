@@ -179,6 +179,19 @@ impl Viewport {
         self.orbit.camera(self.renderer.camera(self.view))
     }
 
+    /// Draws `pose` as the viewport shows it (size, camera, style, heat map) and saves it as a
+    /// PNG at `path`, atomically.
+    pub fn export_png(&mut self, pose: &FacePose, rest: &[Vec3], path: &std::path::Path) -> Result<(), RenderError> {
+        self.renderer.skin_colors = match self.heat {
+            Heat::Displacement if rest.len() == pose.skin.len() => Some(displacement_colors(rest, &pose.skin)),
+            _ => None,
+        };
+        let camera = self.camera();
+        let frame = self.renderer.render_pose_through(pose, &camera, self.style)?;
+        // The texture now holds this frame too: the next show need not draw again.
+        tension_render::save_png_atomic(&frame.image, path)
+    }
+
     /// Shows the face posed as `pose` (`pose_id` changes when it does) in the space left in
     /// `ui`, drawing a new frame only when something changed; handles the mouse.
     pub fn show(

@@ -234,6 +234,22 @@ fn the_viewport_draws_the_face_on_the_gpu() {
         skin * 3 > total,
         "{skin} of {total} pixels in the viewport's middle are skin-coloured"
     );
+    // File > Export PNG saves the view as drawn: a picture of the face.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let png = dir.path().join("view.png");
+    h.state_mut().export_png(&png);
+    let view = image::open(&png).expect("the export is a PNG").to_rgba8();
+    assert!(
+        view.width() > 200 && view.height() > 200,
+        "{}x{}",
+        view.width(),
+        view.height()
+    );
+    let (warm, n) = common::skin_in(&view, (1.0 / 3.0, 2.0 / 3.0), (1.0 / 3.0, 2.0 / 3.0));
+    assert!(
+        warm * 3 > n,
+        "{warm} of {n} pixels of the exported view's middle are skin-coloured ({skin} of {total} in the window)"
+    );
 }
 
 #[test]

@@ -433,6 +433,20 @@ impl FaceRenderer {
         Ok(self.landmarks.iter().map(|&p| camera.project(p, size)).collect())
     }
 
+    /// Draws a captured pose through any `camera` (an editor's orbit) and reads the image back.
+    pub fn render_pose_through(
+        &mut self,
+        pose: &FacePose,
+        camera: &Camera,
+        style: FaceStyle,
+    ) -> Result<RenderedFrame, RenderError> {
+        let mut image = RgbaImage::new(0, 0);
+        self.draw(pose, camera, style, Some(&mut image))?;
+        let size = self.renderer.size();
+        let landmarks_px = self.landmarks.iter().map(|&p| camera.project(p, size)).collect();
+        Ok(RenderedFrame { image, landmarks_px })
+    }
+
     /// Draws a captured pose through any `camera` into the renderer's texture, with no read-back
     /// ([`FaceRenderer::texture_view`] shows it on the same device): an editor's viewport.
     pub fn render_pose_to_texture(
