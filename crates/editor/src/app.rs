@@ -12,6 +12,7 @@ use glam::Vec3;
 
 use crate::poser::{HeadSource, Poser, Update};
 use crate::project::{HeadChoice, History, PoseAu, PoseSide, Project};
+use crate::timeline::{TimelineAction, TimelineEditor};
 use crate::viewport::{Heat, Viewport};
 
 /// How the editor starts.
@@ -26,6 +27,10 @@ pub struct EditorOptions {
     pub screenshot: Option<PathBuf>,
     /// Where an untitled project is autosaved (default [`default_autosave_dir`]).
     pub autosave_dir: Option<PathBuf>,
+    /// A timeline to import at start (facs JSON or OpenFace CSV), as File > Import timeline does.
+    pub timeline: Option<PathBuf>,
+    /// Where the playhead starts, seconds (the face is posed there).
+    pub playhead: Option<f64>,
 }
 
 /// Default vertex count of the default head in the editor (posed live on the CPU).
@@ -65,6 +70,7 @@ pub struct EditorApp {
     prompt: Option<(Prompt, String)>,
     timeline_t: f64,
     playing: bool,
+    timeline_editor: TimelineEditor,
     last_sweeps: u32,
     confirm_discard: Option<Prompt>,
     screenshot: Option<PathBuf>,
@@ -154,6 +160,12 @@ impl EditorApp {
             app.message = message;
         }
         app.screenshot = options.screenshot.clone();
+        if let Some(tl) = &options.timeline {
+            app.import_timeline(tl);
+        }
+        if let Some(t) = options.playhead {
+            app.scrub(t);
+        }
         app
     }
 
@@ -215,6 +227,7 @@ impl EditorApp {
             prompt: None,
             timeline_t: 0.0,
             playing: false,
+            timeline_editor: TimelineEditor::default(),
             last_sweeps: 0,
             confirm_discard: None,
             screenshot: None,
@@ -499,8 +512,7 @@ impl EditorApp {
     pub fn import_timeline(&mut self, path: &Path) {
         match facs::load_timeline(path, &IntensityScale::default()) {
             Ok(tl) => {
-                let value = serde_json::from_str(&tl.to_json_string()).unwrap_or(serde_json::Value::Null);
-                self.edit(|p| p.timeline = Some(value));
+                self.set_timeline(&tl);
                 self.timeline_t = 0.0;
             }
             Err(e) => self.message = Some(format!("{}: {e}", path.display())),
@@ -516,7 +528,16 @@ impl EditorApp {
     /// from the frame before, as playback solves it).
     pub fn scrub(&mut self, t: f64) {
         let Some(tl) = self.timeline() else { return };
-        self.timeline_t = t.clamp(0.0, tl.duration());
+        self.pose_timeline_at(&tl, t);
+    }
+
+    /// Moves the playhead to `t` and poses the face there by `tl` (the project's, or a drag's preview).
+    fn pose_timeline_at(&mut self, tl: &Timeline, t: f64) {
+        self.timeline_t = if t.is_finite() {
+            t.clamp(0.0, tl.duration())
+        } else {
+            0.0
+        };
         let (m, r) = tl.sample_status(self.timeline_t, &self.table, &IntensityScale::default());
         self.poser.pose(m, r, 1);
     }
@@ -877,41 +898,53 @@ impl EditorApp {
     }
 
     fn timeline_panel(&mut self, ui: &mut egui::Ui) {
-        let Some(tl) = self.timeline() else {
-            ui.horizontal(|ui| {
-                ui.label("No timeline.");
-                if ui.button("Import…").clicked() {
-                    self.prompt = Some((Prompt::ImportTimeline, String::new()));
-                }
-            });
-            return;
-        };
-        let duration = tl.duration();
-        ui.horizontal(|ui| {
-            if ui.button(if self.playing { "Pause" } else { "Play" }).clicked() {
-                self.playing = !self.playing;
-            }
-            let mut t = self.timeline_t;
-            let l = ui.label("Playhead s");
-            let r = ui
-                .add(egui::Slider::new(&mut t, 0.0..=duration.max(1.0e-3)).max_decimals(2))
-                .labelled_by(l.id);
-            if r.changed() {
-                self.playing = false;
-                self.scrub(t);
-            }
-            ui.label(format!(
-                "of {duration:.2} s, {} events, {} tracks",
-                tl.events.len(),
-                tl.tracks.len()
-            ));
-        });
-        if self.playing {
-            let dt = ui.input(|i| i.stable_dt as f64).min(0.1);
-            let next = self.timeline_t + dt;
-            self.scrub(if next > duration { 0.0 } else { next });
+        let tl = self.timeline();
+        let mut actions = self.timeline_editor.ui(ui, tl.as_ref(), self.timeline_t, self.playing);
+        if self.playing
+            && let Some(tl) = &tl
+        {
+            actions.extend(self.timeline_editor.play_step(ui, self.timeline_t, tl.duration()));
             ui.ctx().request_repaint();
         }
+        for action in actions {
+            self.timeline_action(action);
+        }
+    }
+
+    /// Applies what the timeline panel asked for.
+    pub fn timeline_action(&mut self, action: TimelineAction) {
+        match action {
+            TimelineAction::Scrub(t) => self.scrub(t),
+            TimelineAction::Replace(tl) => {
+                self.set_timeline(&tl);
+                self.scrub(self.timeline_t);
+            }
+            TimelineAction::Preview(tl) => self.pose_timeline_at(&tl, self.timeline_t),
+            TimelineAction::Play(on) => self.playing = on,
+            TimelineAction::New => self.set_timeline(&Timeline::new()),
+            TimelineAction::Import => self.prompt = Some((Prompt::ImportTimeline, String::new())),
+        }
+    }
+
+    /// Replaces the project's timeline (one undoable edit).
+    pub fn set_timeline(&mut self, tl: &Timeline) {
+        let value = serde_json::from_str(&tl.to_json_string()).unwrap_or(serde_json::Value::Null);
+        self.edit(|p| p.timeline = Some(value));
+    }
+
+    /// The project's timeline, if it has one that reads.
+    pub fn project_timeline(&self) -> Option<Timeline> {
+        self.timeline()
+    }
+
+    /// The playhead, seconds.
+    pub fn playhead(&self) -> f64 {
+        self.timeline_t
+    }
+
+    /// The timeline panel's state (selection, playback settings).
+    pub fn timeline_editor(&self) -> &TimelineEditor {
+        &self.timeline_editor
     }
 
     fn view_bar(&mut self, ui: &mut egui::Ui) {

@@ -9,7 +9,9 @@
 pub mod app;
 pub mod poser;
 pub mod project;
+pub mod timeline;
 pub mod viewport;
 
 pub use app::{AUTOSAVE_SECONDS, EDITOR_RESOLUTION, EditorApp, EditorOptions, autosave_path, default_autosave_dir};
 pub use project::{HeadChoice, History, PROJECT_FORMAT, Project, ProjectError};
+pub use timeline::{TimelineAction, TimelineEditor};

@@ -40,6 +40,7 @@ fn harness_in(project: Option<std::path::PathBuf>, autosave_dir: &std::path::Pat
         resolution: Some(RESOLUTION),
         screenshot: None,
         autosave_dir: Some(autosave_dir.to_path_buf()),
+        ..EditorOptions::default()
     };
     let mut h = Harness::builder()
         .with_size([1280.0, 800.0])
@@ -284,4 +285,132 @@ fn edits_left_by_a_crash_are_offered_back_from_the_autosave() {
     // Saving spends the autosave.
     h.state_mut().save_to(&path);
     assert!(!editor::autosave_path(Some(&path), dir.path()).exists());
+}
+
+/// Presses at `from`, moves in steps to `to` and lets go there, stepping the UI between.
+fn drag(h: &mut Harness<'static, EditorApp>, from: egui::Pos2, to: egui::Pos2) {
+    h.hover_at(from);
+    h.run_steps(1);
+    h.drag_at(from);
+    h.run_steps(1);
+    for k in 1..=8 {
+        h.hover_at(from + (to - from) * (k as f32 / 8.0));
+        h.run_steps(1);
+    }
+    h.drop_at(to);
+    h.run_steps(2);
+}
+
+fn events(app: &EditorApp) -> Vec<facs::Event> {
+    app.project_timeline().map(|t| t.events).unwrap_or_default()
+}
+
+#[test]
+fn a_timeline_event_is_added_dragged_resized_scrubbed_undone_and_deleted() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    h.get_by_label("New timeline").click();
+    // The bottom panel grows to hold the tracks over a few frames.
+    h.run_steps(6);
+    h.get_by_label("Add event").click();
+    h.run_steps(6);
+    settle(&mut h);
+    let added = events(h.state());
+    assert_eq!(added.len(), 1, "one event");
+    assert_eq!(added[0].au.number(), 12, "of the AU in the box (12 by default)");
+    assert_eq!(
+        (added[0].onset, added[0].offset),
+        (0.0, 1.0),
+        "at the playhead, a second long"
+    );
+
+    // Drag the event to the right: every time shifts by the same amount.
+    let body = h.get_by_label("event 1: AU12").rect();
+    drag(&mut h, body.center(), body.center() + egui::vec2(120.0, 0.0));
+    settle(&mut h);
+    let moved = events(h.state())[0];
+    assert!(moved.onset > 0.2, "the drag moved the onset to {}", moved.onset);
+    assert!(
+        ((moved.offset - moved.onset) - 1.0).abs() < 1e-6,
+        "and kept its length: {moved:?}"
+    );
+
+    // Drag its offset handle further right: the fall lengthens, the onset stays.
+    let end = h.get_by_label("event 1: AU12 offset").rect();
+    drag(&mut h, end.center(), end.center() + egui::vec2(80.0, 0.0));
+    settle(&mut h);
+    let resized = events(h.state())[0];
+    assert_eq!(resized.onset, moved.onset, "resizing the end keeps the onset");
+    assert!(
+        resized.offset > moved.offset + 0.2,
+        "{} -> {}",
+        moved.offset,
+        resized.offset
+    );
+
+    // Scrub into the apex: the face smiles; before the onset it is at rest.
+    let apex = 0.5 * (resized.apex_start + resized.apex_end);
+    h.state_mut().scrub(apex);
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(
+        (h.state().playhead() - apex).abs() < 1e-9,
+        "playhead {} apex {apex} {resized:?}",
+        h.state().playhead()
+    );
+    let smiling = skin_moved(h.state());
+    assert!(smiling > 0.05, "at the apex the skin moved {smiling} cm");
+    // Clicking the ruler left of the onset scrubs there.
+    let ruler = h.get_by_label("Timeline ruler").rect();
+    h.get_by_label("Timeline ruler").hover();
+    h.run_steps(1);
+    h.drag_at(egui::pos2(ruler.left() + 2.0, ruler.center().y));
+    h.run_steps(1);
+    h.drop_at(egui::pos2(ruler.left() + 2.0, ruler.center().y));
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(
+        h.state().playhead() < moved.onset,
+        "the playhead is at {}",
+        h.state().playhead()
+    );
+    assert!(
+        skin_moved(h.state()) < 0.1 * smiling,
+        "before the onset the face is at rest"
+    );
+
+    // Undo takes back the resize, then the move; redo restores the move.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(events(h.state())[0], moved, "undo takes back the resize");
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(events(h.state())[0], added[0], "and then the move");
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(events(h.state())[0], moved, "redo moves it again");
+
+    // Select it and delete it.
+    h.get_by_label("event 1: AU12").click();
+    h.run_steps(2);
+    h.get_by_label("Delete event").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(events(h.state()).is_empty(), "deleted");
+    // A bad AU in the box says so and adds nothing.
+    let field = h.get_by_role_and_label(Role::TextInput, "New event AU");
+    field.focus();
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::A);
+    h.run_steps(1);
+    h.get_by_role_and_label(Role::TextInput, "New event AU").type_text("99");
+    h.run_steps(2);
+    h.get_by_label("Add event").click();
+    h.run_steps(2);
+    assert!(
+        h.query_by_label_contains("there is no AU 99").is_some(),
+        "the error is shown"
+    );
+    assert!(events(h.state()).is_empty());
 }

@@ -13,11 +13,15 @@ fn main() -> ExitCode {
         let s = a.to_string_lossy();
         match s.as_ref() {
             "-h" | "--help" => {
-                println!("usage: editor [--resolution N] [--screenshot PNG] [PROJECT.json]");
+                println!(
+                    "usage: editor [--resolution N] [--timeline FILE] [--playhead S] [--screenshot PNG] [PROJECT.json]"
+                );
                 println!(
                     "  --resolution N    vertex count of the default head (default {})",
                     editor::EDITOR_RESOLUTION
                 );
+                println!("  --timeline FILE   import a facs JSON timeline or an OpenFace CSV at start");
+                println!("  --playhead S      start with the playhead at S seconds (the face posed there)");
                 println!("  --screenshot PNG  save the window once the face is drawn, then close");
                 return ExitCode::SUCCESS;
             }
@@ -39,9 +43,23 @@ fn main() -> ExitCode {
                     return ExitCode::FAILURE;
                 }
             },
+            "--timeline" => match args.next() {
+                Some(p) => options.timeline = Some(PathBuf::from(p)),
+                None => {
+                    eprintln!("editor: error: --timeline needs a file (facs JSON timeline or OpenFace CSV)");
+                    return ExitCode::FAILURE;
+                }
+            },
+            "--playhead" => match args.next().and_then(|v| v.to_string_lossy().parse::<f64>().ok()) {
+                Some(t) if t.is_finite() && t >= 0.0 => options.playhead = Some(t),
+                _ => {
+                    eprintln!("editor: error: --playhead needs a time in seconds, at least 0");
+                    return ExitCode::FAILURE;
+                }
+            },
             _ if s.starts_with('-') => {
                 eprintln!(
-                    "editor: error: unknown option {s} (usage: editor [--resolution N] [--screenshot PNG] [PROJECT.json])"
+                    "editor: error: unknown option {s} (usage: editor [--resolution N] [--timeline FILE] [--playhead S] [--screenshot PNG] [PROJECT.json])"
                 );
                 return ExitCode::FAILURE;
             }
