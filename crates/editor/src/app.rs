@@ -10,6 +10,7 @@ use face_render::{FacePose, FaceStyle, View};
 use facs::{ActionUnit, AuKind, AuSet, IntensityScale, Muscle, MuscleStatus, MuscleTable, RigidStatus, Side, Timeline};
 use glam::Vec3;
 
+use crate::export::{ExportHead, ExportJob, ExportRequest};
 use crate::poser::{HeadSource, Poser, Update};
 use crate::project::{HeadChoice, History, PoseAu, PoseSide, Project};
 use crate::timeline::{TimelineAction, TimelineEditor};
@@ -71,6 +72,10 @@ pub struct EditorApp {
     timeline_t: f64,
     playing: bool,
     timeline_editor: TimelineEditor,
+    /// The export form, while open.
+    export_form: Option<ExportForm>,
+    /// The export under way.
+    export: Option<ExportJob>,
     last_sweeps: u32,
     confirm_discard: Option<Prompt>,
     screenshot: Option<PathBuf>,
@@ -83,6 +88,26 @@ pub struct EditorApp {
     autosave_dir: PathBuf,
     /// An autosave newer than the file, found at start, that the user may recover.
     recovery: Option<Project>,
+}
+
+/// The fields of File > Export timeline.
+#[derive(Clone, Debug)]
+struct ExportForm {
+    frames: String,
+    gltf: String,
+    width: u32,
+    height: u32,
+}
+
+impl Default for ExportForm {
+    fn default() -> Self {
+        Self {
+            frames: "frames".into(),
+            gltf: "timeline.glb".into(),
+            width: 640,
+            height: 640,
+        }
+    }
 }
 
 /// How often unsaved changes are autosaved, seconds.
@@ -228,6 +253,8 @@ impl EditorApp {
             timeline_t: 0.0,
             playing: false,
             timeline_editor: TimelineEditor::default(),
+            export_form: None,
+            export: None,
             last_sweeps: 0,
             confirm_discard: None,
             screenshot: None,
@@ -508,6 +535,117 @@ impl EditorApp {
         });
     }
 
+    /// Starts exporting the project's timeline as PNG frames in `frames` (replaced whole) and an
+    /// exact-playback glTF at `gltf` (either may be left out), `width` x `height`, in the view's
+    /// camera and style, at the timeline panel's frame rate, through `animate`'s code on a thread
+    /// of its own ([`crate::export`]); [`EditorApp::export_progress`] follows it.
+    pub fn export_timeline(
+        &mut self,
+        frames: Option<PathBuf>,
+        gltf: Option<PathBuf>,
+        width: u32,
+        height: u32,
+    ) -> Result<(), String> {
+        if self.export.is_some() {
+            return Err("an export is already under way".into());
+        }
+        let timeline = self.timeline().ok_or("the project has no timeline")?;
+        let face = self.face.as_deref().ok_or("the head is not rigged yet")?.clone();
+        if !(16..=8192).contains(&width) || !(16..=8192).contains(&height) {
+            return Err(format!("{width}x{height}: the size must be 16-8192 pixels each way"));
+        }
+        let (view, style) = self
+            .viewport
+            .as_ref()
+            .map_or((View::Front, FaceStyle::Shaded), |v| (v.view, v.style));
+        let head = ExportHead {
+            face,
+            mesh: self.head.mesh().clone(),
+            assets: self.head.assets(),
+        };
+        let request = ExportRequest {
+            timeline,
+            table: self.table.clone(),
+            fps: self.timeline_editor.fps,
+            width,
+            height,
+            view,
+            style,
+            png_dir: frames,
+            gltf,
+        };
+        self.export = Some(ExportJob::start(head, request)?);
+        self.message = Some("exporting the timeline".into());
+        Ok(())
+    }
+
+    /// Frames written and in all while an export runs.
+    pub fn export_progress(&self) -> Option<(usize, usize)> {
+        self.export.as_ref().map(ExportJob::progress)
+    }
+
+    /// Takes a finished export's result into the message line (the UI calls it every frame).
+    pub fn poll_export(&mut self) {
+        if self.export.as_ref().is_some_and(ExportJob::is_finished)
+            && let Some(job) = self.export.take()
+        {
+            self.message = Some(match job.join() {
+                Ok(m) => m,
+                Err(e) => format!("export failed, nothing written: {e}"),
+            });
+        }
+    }
+
+    fn export_window(&mut self, ctx: &egui::Context) {
+        if let Some((done, total)) = self.export_progress() {
+            egui::Window::new("Exporting").collapsible(false).show(ctx, |ui| {
+                ui.label(format!("frame {done} of {total}"));
+                ui.add(egui::ProgressBar::new(done as f32 / total.max(1) as f32).show_percentage());
+            });
+            ctx.request_repaint();
+            return;
+        }
+        let Some(mut form) = self.export_form.clone() else {
+            return;
+        };
+        let mut answer = None;
+        egui::Window::new("Export timeline").collapsible(false).show(ctx, |ui| {
+            ui.label("PNG frames and an exact-playback glTF, as `animate --timeline` writes them; leave a field empty to skip it.");
+            let l = ui.label("Frames folder");
+            ui.add(egui::TextEdit::singleline(&mut form.frames).desired_width(320.0))
+                .labelled_by(l.id);
+            let l = ui.label("glTF file");
+            ui.add(egui::TextEdit::singleline(&mut form.gltf).desired_width(320.0))
+                .labelled_by(l.id);
+            ui.horizontal(|ui| {
+                let l = ui.label("Size");
+                ui.add(egui::DragValue::new(&mut form.width).range(16..=8192)).labelled_by(l.id);
+                ui.label("x");
+                ui.add(egui::DragValue::new(&mut form.height).range(16..=8192));
+                ui.label(format!("at {} frames/s", self.timeline_editor.fps));
+            });
+            ui.horizontal(|ui| {
+                if ui.button("Export").clicked() {
+                    answer = Some(true);
+                }
+                if ui.button("Cancel").clicked() {
+                    answer = Some(false);
+                }
+            });
+        });
+        match answer {
+            Some(true) => {
+                self.export_form = None;
+                let path = |s: &str| (!s.trim().is_empty()).then(|| PathBuf::from(s.trim()));
+                if let Err(e) = self.export_timeline(path(&form.frames), path(&form.gltf), form.width, form.height) {
+                    self.message = Some(format!("export: {e}"));
+                }
+            }
+            Some(false) => self.export_form = None,
+            None => self.export_form = Some(form),
+        }
+    }
+
     /// Imports a facs JSON timeline or an OpenFace CSV into the project.
     pub fn import_timeline(&mut self, path: &Path) {
         match facs::load_timeline(path, &IntensityScale::default()) {
@@ -602,6 +740,13 @@ impl EditorApp {
                 }
                 if ui.button("Export PNG…").clicked() {
                     self.prompt = Some((Prompt::ExportPng, "frame.png".into()));
+                    ui.close();
+                }
+                if ui
+                    .add_enabled(self.timeline().is_some(), egui::Button::new("Export timeline…"))
+                    .clicked()
+                {
+                    self.export_form = Some(ExportForm::default());
                     ui.close();
                 }
             });
@@ -1056,6 +1201,8 @@ impl eframe::App for EditorApp {
         });
         self.prompt_window(&ctx);
         self.recovery_window(&ctx);
+        self.poll_export();
+        self.export_window(&ctx);
         self.autosave_tick(&ctx);
         if self.busy() {
             ctx.request_repaint();

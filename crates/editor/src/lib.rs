@@ -7,6 +7,7 @@
 //! JSON file ([`project`]) whose layout and table are what `animate --layout --table` reads.
 
 pub mod app;
+pub mod export;
 pub mod poser;
 pub mod project;
 pub mod timeline;

@@ -39,6 +39,14 @@ impl HeadSource {
         Ok(face)
     }
 
+    /// The skin mesh.
+    pub fn mesh(&self) -> &face::Mesh {
+        match self {
+            HeadSource::Generated(head) => &head.mesh,
+            HeadSource::Imported { mesh, .. } => mesh,
+        }
+    }
+
     /// What the head brings for drawing beyond its skin.
     pub fn assets(&self) -> FaceAssets {
         match self {

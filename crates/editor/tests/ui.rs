@@ -414,3 +414,77 @@ fn a_timeline_event_is_added_dragged_resized_scrubbed_undone_and_deleted() {
     );
     assert!(events(h.state()).is_empty());
 }
+
+#[test]
+fn a_timeline_exports_as_png_frames_and_a_gltf_through_animates_code() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    let mut tl = facs::Timeline::new();
+    tl.push_event(
+        facs::Event::new(
+            facs::ActionUnit::new(12).expect("AU 12"),
+            facs::Laterality::Both,
+            facs::Peak::Letter(facs::Intensity::E),
+            0.0,
+            0.2,
+            0.4,
+            0.5,
+        )
+        .expect("event"),
+    );
+    h.state_mut().set_timeline(&tl);
+    h.run_steps(2);
+    settle(&mut h);
+    let dir = tempfile::tempdir().expect("temp dir");
+    let frames = dir.path().join("frames");
+    let glb = dir.path().join("smile.glb");
+    // A frames "folder" that is a file is refused before anything is written, the file kept.
+    let taken = dir.path().join("taken");
+    std::fs::write(&taken, "mine").expect("write");
+    h.state_mut()
+        .export_timeline(Some(taken.clone()), Some(glb.clone()), 64, 64)
+        .expect("starts");
+    wait_export(&mut h);
+    let msg = h.state().message().unwrap_or_default().to_string();
+    assert!(msg.contains("export failed") && msg.contains("not a folder"), "{msg}");
+    assert_eq!(std::fs::read_to_string(&taken).expect("read"), "mine");
+    assert!(!glb.exists(), "nothing half-written");
+
+    h.state_mut()
+        .export_timeline(Some(frames.clone()), Some(glb.clone()), 96, 96)
+        .expect("starts");
+    assert!(h.state().export_progress().is_some(), "the export shows its progress");
+    wait_export(&mut h);
+    let msg = h.state().message().unwrap_or_default().to_string();
+    assert!(msg.starts_with("exported"), "{msg}");
+    // 0.5 s at the panel's 30 frames/s: frames 0 .. 15, the last at the end itself.
+    let pngs: Vec<_> = (0..16).map(|k| frames.join(format!("frame_{k:04}.png"))).collect();
+    for p in &pngs {
+        assert!(p.is_file(), "{} written", p.display());
+    }
+    assert!(!frames.join("frame_0016.png").exists());
+    assert!(frames.join("landmarks2d.json").is_file());
+    // The apex frame shows the smile: it differs from the first (neutral) frame.
+    let first = image::open(&pngs[0]).expect("png").to_rgba8();
+    let apex = image::open(&pngs[9]).expect("png").to_rgba8();
+    let differ = first.pixels().zip(apex.pixels()).filter(|(a, b)| a != b).count();
+    assert!(differ > 50, "{differ} pixels differ between neutral and apex");
+    // The glTF reads, plays the 16 frames and holds the skin.
+    let (doc, _, _) = gltf::import(&glb).expect("a glTF");
+    let anim = doc.animations().next().expect("an animation");
+    assert!(anim.channels().count() > 0);
+    assert!(doc.meshes().any(|m| m.name() == Some("head")), "the skin mesh");
+}
+
+fn wait_export(h: &mut Harness<'static, EditorApp>) {
+    for _ in 0..20_000 {
+        h.step();
+        if h.state().export_progress().is_none() {
+            return;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    panic!("the export did not finish");
+}
