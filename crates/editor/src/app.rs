@@ -13,6 +13,7 @@ use glam::Vec3;
 use crate::export::{ExportHead, ExportJob, ExportRequest};
 use crate::poser::{HeadSource, Poser, Update};
 use crate::project::{HeadChoice, History, PoseAu, PoseSide, Project};
+use crate::recent::RecentFiles;
 use crate::timeline::{TimelineAction, TimelineEditor};
 use crate::viewport::{Heat, Viewport};
 
@@ -32,6 +33,8 @@ pub struct EditorOptions {
     pub timeline: Option<PathBuf>,
     /// Where the playhead starts, seconds (the face is posed there).
     pub playhead: Option<f64>,
+    /// Where the recent projects are listed (default [`crate::recent::default_config_dir`]).
+    pub config_dir: Option<PathBuf>,
 }
 
 /// Default vertex count of the default head in the editor (posed live on the CPU).
@@ -72,6 +75,8 @@ pub struct EditorApp {
     timeline_t: f64,
     playing: bool,
     timeline_editor: TimelineEditor,
+    /// The recent projects.
+    recent: RecentFiles,
     /// The export form, while open.
     export_form: Option<ExportForm>,
     /// The export under way.
@@ -185,6 +190,15 @@ impl EditorApp {
             app.message = message;
         }
         app.screenshot = options.screenshot.clone();
+        app.recent = RecentFiles::load(
+            &options
+                .config_dir
+                .clone()
+                .unwrap_or_else(crate::recent::default_config_dir),
+        );
+        if let Some(p) = &app.path {
+            app.remember(&p.clone());
+        }
         if let Some(tl) = &options.timeline {
             app.import_timeline(tl);
         }
@@ -253,6 +267,7 @@ impl EditorApp {
             timeline_t: 0.0,
             playing: false,
             timeline_editor: TimelineEditor::default(),
+            recent: RecentFiles::load(&crate::recent::default_config_dir()),
             export_form: None,
             export: None,
             last_sweeps: 0,
@@ -440,6 +455,7 @@ impl EditorApp {
                 self.path = Some(path.to_path_buf());
                 self.saved = Some(self.project.clone());
                 self.message = Some(format!("saved {}", path.display()));
+                self.remember(path);
             }
             Err(e) => self.message = Some(e.to_string()),
         }
@@ -511,13 +527,28 @@ impl EditorApp {
         }
     }
 
+    /// The recent projects, newest first (File > Open recent).
+    pub fn recent_files(&self) -> &[PathBuf] {
+        self.recent.paths()
+    }
+
+    /// Puts `path` first in the recent projects.
+    fn remember(&mut self, path: &Path) {
+        if let Err(e) = self.recent.add(path) {
+            self.message = Some(format!("recent projects: {e}"));
+        }
+    }
+
     /// Opens the project at `path` in place of this one (the head is rigged again).
     pub fn open(&mut self, path: &Path) {
         match Project::load(path) {
             Ok(project) => {
                 let rs = self.render_state.take();
                 let dir = self.autosave_dir.clone();
+                let recent = std::mem::replace(&mut self.recent, RecentFiles::load(Path::new("")));
                 *self = EditorApp::with_project(project, Some(path.to_path_buf()), rs, dir);
+                self.recent = recent;
+                self.remember(path);
             }
             Err(e) => self.message = Some(e.to_string()),
         }
@@ -718,6 +749,17 @@ impl EditorApp {
                     self.prompt = Some((Prompt::Open, String::new()));
                     ui.close();
                 }
+                let recent = self.recent.paths().to_vec();
+                ui.add_enabled_ui(!recent.is_empty(), |ui| {
+                    ui.menu_button("Open recent", |ui| {
+                        for p in recent {
+                            if ui.button(p.display().to_string()).clicked() {
+                                self.open(&p);
+                                ui.close();
+                            }
+                        }
+                    });
+                });
                 if ui.button("Save").clicked() {
                     match self.path.clone() {
                         Some(p) => self.save_to(&p),
@@ -784,7 +826,9 @@ impl EditorApp {
     fn new_project(&mut self) {
         let rs = self.render_state.take();
         let dir = self.autosave_dir.clone();
+        let recent = std::mem::replace(&mut self.recent, RecentFiles::load(Path::new("")));
         *self = EditorApp::with_project(Self::fallback_project(None), None, rs, dir);
+        self.recent = recent;
     }
 
     fn prompt_window(&mut self, ctx: &egui::Context) {

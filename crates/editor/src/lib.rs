@@ -10,6 +10,7 @@ pub mod app;
 pub mod export;
 pub mod poser;
 pub mod project;
+pub mod recent;
 pub mod timeline;
 pub mod viewport;
 

@@ -40,6 +40,7 @@ fn harness_in(project: Option<std::path::PathBuf>, autosave_dir: &std::path::Pat
         resolution: Some(RESOLUTION),
         screenshot: None,
         autosave_dir: Some(autosave_dir.to_path_buf()),
+        config_dir: Some(autosave_dir.join("config")),
         ..EditorOptions::default()
     };
     let mut h = Harness::builder()
@@ -487,4 +488,42 @@ fn wait_export(h: &mut Harness<'static, EditorApp>) {
         std::thread::sleep(std::time::Duration::from_millis(5));
     }
     panic!("the export did not finish");
+}
+
+#[test]
+fn a_saved_project_is_offered_under_open_recent_and_opens_from_there() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("recent.tension.json");
+    let mut h = harness_in(None, dir.path());
+    assert!(
+        h.state().recent_files().is_empty(),
+        "a fresh configuration lists nothing"
+    );
+    type_notation(&mut h, "R12D");
+    h.state_mut().save_to(&path);
+    let saved = h.state().project().clone();
+    drop(h);
+
+    // A later editor with the same configuration lists it, and opens it from the menu.
+    let mut h = harness_in(None, dir.path());
+    let listed = h.state().recent_files().to_vec();
+    assert_eq!(
+        listed,
+        [path.canonicalize().expect("canonical")],
+        "the saved project is listed"
+    );
+    h.get_by_label("File").click();
+    h.run_steps(2);
+    h.get_by_label("Open recent").hover();
+    h.run_steps(3);
+    h.get_by_label("Open recent").click();
+    h.run_steps(3);
+    h.get_by_label(&listed[0].display().to_string()).click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(h.state().project(), &saved, "the recent project is open");
+    assert!(!h.state().is_dirty());
 }
