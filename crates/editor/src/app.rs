@@ -47,6 +47,7 @@ enum Prompt {
     SaveAs,
     ImportTimeline,
     ExportPng,
+    LoadReference,
 }
 
 /// The editor application.
@@ -75,6 +76,8 @@ pub struct EditorApp {
     timeline_t: f64,
     playing: bool,
     timeline_editor: TimelineEditor,
+    /// A shape to compare the pose with (skin positions in the mesh's order).
+    reference: Option<Vec<Vec3>>,
     /// The recent projects.
     recent: RecentFiles,
     /// The export form, while open.
@@ -267,6 +270,7 @@ impl EditorApp {
             timeline_t: 0.0,
             playing: false,
             timeline_editor: TimelineEditor::default(),
+            reference: None,
             recent: RecentFiles::load(&crate::recent::default_config_dir()),
             export_form: None,
             export: None,
@@ -677,6 +681,54 @@ impl EditorApp {
         }
     }
 
+    /// Loads a reference shape (a mesh with the head's vertices in the same order, OBJ in cm or
+    /// glTF) to compare the pose with: the heat map then shows how far each point is from it.
+    pub fn load_reference(&mut self, path: &Path) {
+        let loaded = face::load_head(path, None).map_err(|e| e.to_string()).and_then(|h| {
+            let n = self.rest.len();
+            if h.mesh.positions.len() == n {
+                Ok(h.mesh.positions)
+            } else {
+                Err(format!(
+                    "{} vertices, the head has {n}: a reference shape is the head's own mesh, deformed",
+                    h.mesh.positions.len()
+                ))
+            }
+        });
+        match loaded {
+            Ok(r) => {
+                if let Some(v) = self.viewport.as_mut() {
+                    v.set_reference(Some(r.clone()));
+                    v.heat = Heat::Error;
+                }
+                self.reference = Some(r);
+                self.message = Some(format!("reference shape {}", path.display()));
+            }
+            Err(e) => self.message = Some(format!("{}: {e}", path.display())),
+        }
+    }
+
+    /// How the pose compares with the reference shape: the largest and the mean distance of a
+    /// skin point from it (cm), and the cosine between the pose's displacement from rest and the
+    /// reference's (1: the same direction everywhere, as `fidelity` measures it).
+    pub fn reference_error(&self) -> Option<(f32, f32, f32)> {
+        let r = self.reference.as_ref()?;
+        let pose = self.pose.as_ref()?;
+        if r.len() != pose.skin.len() || r.len() != self.rest.len() || r.is_empty() {
+            return None;
+        }
+        let d: Vec<f32> = pose.skin.iter().zip(r).map(|(a, b)| (*a - *b).length()).collect();
+        let max = d.iter().copied().fold(0.0f32, f32::max);
+        let mean = d.iter().sum::<f32>() / d.len() as f32;
+        let all = face::fidelity::Region::all(r.len());
+        let cos = face::fidelity::cosine(
+            &face::fidelity::displacement(&self.rest, &pose.skin),
+            &face::fidelity::displacement(&self.rest, r),
+            &all,
+        );
+        Some((max, mean, cos))
+    }
+
     /// Imports a facs JSON timeline or an OpenFace CSV into the project.
     pub fn import_timeline(&mut self, path: &Path) {
         match facs::load_timeline(path, &IntensityScale::default()) {
@@ -780,6 +832,10 @@ impl EditorApp {
                     self.prompt = Some((Prompt::ImportTimeline, String::new()));
                     ui.close();
                 }
+                if ui.button("Load reference shape…").clicked() {
+                    self.prompt = Some((Prompt::LoadReference, String::new()));
+                    ui.close();
+                }
                 if ui.button("Export PNG…").clicked() {
                     self.prompt = Some((Prompt::ExportPng, "frame.png".into()));
                     ui.close();
@@ -860,6 +916,7 @@ impl EditorApp {
             Prompt::SaveAs => "Save project as",
             Prompt::ImportTimeline => "Import timeline (facs JSON or OpenFace CSV)",
             Prompt::ExportPng => "Export the view as PNG",
+            Prompt::LoadReference => "Load a reference shape (OBJ or glTF, the head's vertices in its order, cm)",
         };
         let mut done = None;
         egui::Window::new(title).collapsible(false).show(ctx, |ui| {
@@ -886,6 +943,7 @@ impl EditorApp {
                     Prompt::SaveAs => self.save_to(&path),
                     Prompt::ImportTimeline => self.import_timeline(&path),
                     Prompt::ExportPng => self.export_png(&path),
+                    Prompt::LoadReference => self.load_reference(&path),
                 }
             }
             Some(false) => self.prompt = None,
@@ -1137,6 +1195,8 @@ impl EditorApp {
     }
 
     fn view_bar(&mut self, ui: &mut egui::Ui) {
+        let has_reference = self.reference.is_some();
+        let reference_error = self.reference_error();
         let Some(v) = self.viewport.as_mut() else { return };
         ui.horizontal(|ui| {
             for view in View::ALL {
@@ -1159,7 +1219,19 @@ impl EditorApp {
             if ui.checkbox(&mut heat, "Heat map").changed() {
                 v.heat = if heat { Heat::Displacement } else { Heat::Off };
             }
+            let mut error = v.heat == Heat::Error;
+            if ui
+                .add_enabled(has_reference, egui::Checkbox::new(&mut error, "Error"))
+                .changed()
+            {
+                v.heat = if error { Heat::Error } else { Heat::Off };
+            }
         });
+        if let Some((max, mean, cos)) = reference_error {
+            ui.label(format!(
+                "reference: largest {max:.3} cm, mean {mean:.3} cm from it; cosine of the displacements {cos:.3}"
+            ));
+        }
     }
 }
 

@@ -74,6 +74,8 @@ pub enum Heat {
     Off,
     /// How far each point moved from rest (blue still, red the most).
     Displacement,
+    /// How far each point is from the loaded reference shape (blue on it, red the farthest).
+    Error,
 }
 
 /// A heat colour for `t` in [0, 1]: blue, cyan, green, yellow, red.
@@ -103,6 +105,22 @@ pub fn displacement_colors(rest: &[Vec3], skin: &[Vec3]) -> Vec<[f32; 3]> {
     d.iter().map(|&v| heat_color(v / max)).collect()
 }
 
+/// Per-vertex heat colours of how far `skin` is from `reference`, red at the reference's own
+/// largest displacement from `rest` (so a pose on the reference is blue all over, and one at rest
+/// is red where the reference moves most).
+pub fn error_colors(skin: &[Vec3], reference: &[Vec3], rest: &[Vec3]) -> Vec<[f32; 3]> {
+    let scale = reference
+        .iter()
+        .zip(rest)
+        .map(|(r, a)| (*r - *a).length())
+        .fold(0.0f32, f32::max)
+        .max(1.0e-3);
+    skin.iter()
+        .zip(reference)
+        .map(|(s, r)| heat_color((*s - *r).length() / scale))
+        .collect()
+}
+
 /// The viewport's renderer, its texture in egui and the camera controls.
 pub struct Viewport {
     renderer: FaceRenderer,
@@ -115,6 +133,9 @@ pub struct Viewport {
     pub orbit: Orbit,
     /// What the skin is coloured by.
     pub heat: Heat,
+    /// The reference shape [`Heat::Error`] compares with (skin positions in the mesh's order), and
+    /// a number that changes when it does.
+    reference: Option<(Vec<Vec3>, u64)>,
     drawn: Option<DrawnKey>,
     /// Frames drawn (for tests and the status line).
     pub frames_drawn: u64,
@@ -128,6 +149,7 @@ struct DrawnKey {
     style: FaceStyle,
     orbit: Orbit,
     heat: Heat,
+    reference: u64,
     landmarks: bool,
     pose: u64,
 }
@@ -153,9 +175,31 @@ impl Viewport {
             style: FaceStyle::Shaded,
             orbit: Orbit::default(),
             heat: Heat::Off,
+            reference: None,
             drawn: None,
             frames_drawn: 0,
         })
+    }
+
+    /// Sets the reference shape of [`Heat::Error`] (or none).
+    pub fn set_reference(&mut self, reference: Option<Vec<Vec3>>) {
+        let n = self.reference.as_ref().map_or(0, |r| r.1) + 1;
+        self.reference = reference.map(|r| (r, n));
+    }
+
+    /// The skin colours of the heat map for `pose` (none: the skin's own).
+    fn heat_colors(&self, pose: &FacePose, rest: &[Vec3]) -> Option<Vec<[f32; 3]>> {
+        match self.heat {
+            Heat::Off => None,
+            Heat::Displacement if rest.len() == pose.skin.len() => Some(displacement_colors(rest, &pose.skin)),
+            Heat::Error => match &self.reference {
+                Some((r, _)) if r.len() == pose.skin.len() && rest.len() == r.len() => {
+                    Some(error_colors(&pose.skin, r, rest))
+                }
+                _ => None,
+            },
+            Heat::Displacement => None,
+        }
     }
 
     /// Whether the landmarks are drawn.
@@ -182,10 +226,7 @@ impl Viewport {
     /// Draws `pose` as the viewport shows it (size, camera, style, heat map) and saves it as a
     /// PNG at `path`, atomically.
     pub fn export_png(&mut self, pose: &FacePose, rest: &[Vec3], path: &std::path::Path) -> Result<(), RenderError> {
-        self.renderer.skin_colors = match self.heat {
-            Heat::Displacement if rest.len() == pose.skin.len() => Some(displacement_colors(rest, &pose.skin)),
-            _ => None,
-        };
+        self.renderer.skin_colors = self.heat_colors(pose, rest);
         let camera = self.camera();
         let frame = self.renderer.render_pose_through(pose, &camera, self.style)?;
         // The texture now holds this frame too: the next show need not draw again.
@@ -214,6 +255,7 @@ impl Viewport {
             style: self.style,
             orbit: self.orbit,
             heat: self.heat,
+            reference: self.reference.as_ref().map_or(0, |r| r.1),
             landmarks: self.renderer.show_landmarks,
             pose: pose_id,
         };
@@ -222,11 +264,7 @@ impl Viewport {
             if resized {
                 self.renderer.resize(size.x, size.y)?;
             }
-            self.renderer.skin_colors = match self.heat {
-                Heat::Off => None,
-                Heat::Displacement if rest.len() == pose.skin.len() => Some(displacement_colors(rest, &pose.skin)),
-                Heat::Displacement => None,
-            };
+            self.renderer.skin_colors = self.heat_colors(pose, rest);
             let camera = self.camera();
             self.renderer.render_pose_to_texture(pose, &camera, self.style)?;
             let view = self.renderer.texture_view();

@@ -527,3 +527,68 @@ fn a_saved_project_is_offered_under_open_recent_and_opens_from_there() {
     assert_eq!(h.state().project(), &saved, "the recent project is open");
     assert!(!h.state().is_dirty());
 }
+
+/// Pixels of `image` in the heat map's red (the farthest from the reference).
+fn red_pixels(image: &image::RgbaImage) -> usize {
+    image
+        .pixels()
+        .filter(|p| p[0] > 150 && u32::from(p[1]) * 5 < u32::from(p[0]) * 3 && u32::from(p[2]) * 2 < u32::from(p[0]))
+        .count()
+}
+
+#[test]
+fn a_reference_shape_colours_the_error_and_measures_it() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut h = harness(None);
+    type_notation(&mut h, "12E");
+    // The smile, saved as an OBJ of the head's own mesh: the reference.
+    let head = face::generate_head(&face::HeadParams::default(), RESOLUTION).expect("head");
+    let smile = face::Mesh::new(
+        h.state().pose().expect("pose").skin.clone(),
+        head.mesh.triangles.clone(),
+    );
+    let obj = dir.path().join("smile.obj");
+    face::save_obj(&smile, &obj).expect("obj");
+    // Back to neutral, then compare with the smile.
+    h.state_mut().pose_notation("");
+    h.run_steps(2);
+    settle(&mut h);
+    h.state_mut().load_reference(&obj);
+    h.run_steps(3);
+    let (max, _, _) = h.state().reference_error().expect("an error against the reference");
+    assert!(max > 0.1, "neutral is {max} cm from the smile at most");
+    let far = h.render().expect("render");
+    assert!(
+        red_pixels(&far) > 100,
+        "the heat map shows where the pose is farthest from the reference"
+    );
+    assert!(
+        h.query_by_label_contains("reference: largest").is_some(),
+        "the numbers are shown"
+    );
+    // Posed as the reference, the error vanishes and the displacement points the same way.
+    type_notation(&mut h, "12E");
+    let (max, mean, cos) = h.state().reference_error().expect("error");
+    assert!(max < 0.01 && mean < 0.002, "the same pose: {max} / {mean} cm");
+    assert!(cos > 0.99, "cosine {cos}");
+    let near = h.render().expect("render");
+    assert!(
+        red_pixels(&near) * 10 < red_pixels(&far),
+        "on the reference nothing is red: {} vs {} pixels",
+        red_pixels(&near),
+        red_pixels(&far)
+    );
+    // A mesh of another size is refused with the counts.
+    let other = face::generate_head(&face::HeadParams::default(), RESOLUTION * 2).expect("head");
+    let bad = dir.path().join("other.obj");
+    face::save_obj(&other.mesh, &bad).expect("obj");
+    h.state_mut().load_reference(&bad);
+    assert!(
+        h.state().message().unwrap_or_default().contains("vertices"),
+        "{:?}",
+        h.state().message()
+    );
+}
