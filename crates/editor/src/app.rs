@@ -343,7 +343,9 @@ impl EditorApp {
                     if self.viewport.is_none()
                         && let Some(rs) = &self.render_state
                     {
-                        match Viewport::new(&face, self.head.assets(), &rs.device, &rs.queue) {
+                        // Multisampled edges on a GPU; a software rasteriser draws twice as fast without.
+                        let msaa = rs.adapter.get_info().device_type != wgpu::DeviceType::Cpu;
+                        match Viewport::new(&face, self.head.assets(), &rs.device, &rs.queue, msaa) {
                             Ok(v) => self.viewport = Some(v),
                             Err(e) => self.message = Some(format!("viewport: {e}")),
                         }

@@ -155,17 +155,20 @@ struct DrawnKey {
 }
 
 impl Viewport {
-    /// A viewport for `face` drawing on `device`.
+    /// A viewport for `face` drawing on `device`, multisampled or not (the editor multisamples on
+    /// a hardware adapter; on a software one, lavapipe, 4x multisampling halves the frame rate:
+    /// 45 ms a 1280 x 800 frame here against 22 ms, see `benches/editor.rs`).
     pub fn new(
         face: &Face,
         assets: FaceAssets,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
+        msaa: bool,
     ) -> Result<Viewport, RenderError> {
         let config = RenderConfig {
             width: 640,
             height: 640,
-            msaa: true,
+            msaa,
         };
         let renderer = FaceRenderer::with_device(face, assets, config, device.clone(), queue.clone())?;
         Ok(Viewport {
