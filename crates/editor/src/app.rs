@@ -76,6 +76,10 @@ pub struct EditorApp {
     timeline_t: f64,
     playing: bool,
     timeline_editor: TimelineEditor,
+    /// Clicks and drags on the face place the selected muscle's origin.
+    pick_origin: bool,
+    /// The last point picked on the face, at rest, cm.
+    last_pick: Option<Vec3>,
     /// A shape to compare the pose with (skin positions in the mesh's order).
     reference: Option<Vec<Vec3>>,
     /// The recent projects.
@@ -270,6 +274,8 @@ impl EditorApp {
             timeline_t: 0.0,
             playing: false,
             timeline_editor: TimelineEditor::default(),
+            pick_origin: false,
+            last_pick: None,
             reference: None,
             recent: RecentFiles::load(&crate::recent::default_config_dir()),
             export_form: None,
@@ -531,6 +537,49 @@ impl EditorApp {
         if let Some(a) = answer {
             self.recover(a);
         }
+    }
+
+    /// Puts the selected linear muscle's origin at `at` (a point on the skin at rest, cm; the
+    /// rig takes it down onto the bone under it): its offset from its landmarks is rewritten, on
+    /// the subject's own side of the entry (a point on the left edits the mirrored entry so that
+    /// its left copy lies there). `commit`: one undoable edit; else a preview (a drag under way:
+    /// the head is rigged with it, the project is unchanged).
+    pub fn place_origin(&mut self, at: Vec3, commit: bool) {
+        self.last_pick = Some(at);
+        let Some(i) = self.selected_muscle.filter(|&i| i < self.project.layout.muscles.len()) else {
+            self.message = Some("select a linear muscle to place its origin".into());
+            return;
+        };
+        let layout = &self.project.layout;
+        let entry = &layout.muscles[i];
+        let Some(origin) = entry.origin.as_ref().filter(|_| entry.kind == LayoutKind::Linear) else {
+            self.message = Some(format!("{} has no origin (a ring)", entry.muscle.name()));
+            return;
+        };
+        let lm = &self.rest_landmarks;
+        let scale = (lm[layout.scale.from] - lm[layout.scale.to]).length() / layout.scale.reference_cm;
+        let mid_x = (27..31).map(|k| lm[k].x).sum::<f32>() / 4.0;
+        let offset = origin_offset(at, &origin.at, lm, scale, !entry.midline && at.x > mid_x);
+        let mut edited = self.project.layout.clone();
+        if let Some(o) = edited.muscles[i].origin.as_mut() {
+            o.offset = offset;
+        }
+        if commit {
+            self.edit(|p| p.layout = edited);
+        } else {
+            let (m, r) = self.status();
+            self.poser.rig(edited, self.table.clone(), m, r);
+        }
+    }
+
+    /// The last point picked on the face (at rest, cm).
+    pub fn last_pick(&self) -> Option<Vec3> {
+        self.last_pick
+    }
+
+    /// Turns origin placing by clicking on the face on or off.
+    pub fn set_pick_origin(&mut self, on: bool) {
+        self.pick_origin = on;
     }
 
     /// The recent projects, newest first (File > Open recent).
@@ -1026,6 +1075,10 @@ impl EditorApp {
         match e.kind {
             LayoutKind::Linear => {
                 drag(ui, "Spread cm", &mut e.spread_cm, 0.0..=10.0, 0.01);
+                if e.origin.is_some() {
+                    ui.toggle_value(&mut self.pick_origin, "Place origin on the face")
+                        .on_hover_text("click or drag on the face: the origin goes onto the bone under that point");
+                }
                 for (name, a) in [("Insertion", e.insertion.as_mut()), ("Origin", e.origin.as_mut())] {
                     if let Some(a) = a {
                         for (k, axis) in ["x", "y", "z"].iter().enumerate() {
@@ -1303,10 +1356,25 @@ impl eframe::App for EditorApp {
                 format!("solved ({} sweeps in the last increment)", self.last_sweeps)
             };
             ui.label(status);
+            let mut picked = None;
             match (&mut self.viewport, &self.pose, &self.render_state) {
                 (Some(v), Some(pose), Some(rs)) => {
-                    if let Err(e) = v.show(ui, rs, pose, self.pose_id, &self.rest) {
-                        self.message = Some(format!("viewport: {e}"));
+                    v.picking = self.pick_origin;
+                    match v.show(ui, rs, pose, self.pose_id, &self.rest) {
+                        Ok(r) if self.pick_origin && (r.clicked() || r.dragged() || r.drag_stopped()) => {
+                            let done = r.clicked() || r.drag_stopped();
+                            let hit = match (r.interact_pointer_pos(), self.face.as_deref()) {
+                                (Some(p), Some(face)) => {
+                                    let ray = v.ray_at(r.rect, p, ui.ctx().pixels_per_point());
+                                    pick_rest_point(&pose.skin, &self.rest, face.triangles(), &ray)
+                                }
+                                _ => None,
+                            };
+                            // A release where the pointer has gone commits the point the drag reached.
+                            picked = hit.or(if done { self.last_pick } else { None }).map(|h| (h, done));
+                        }
+                        Ok(_) => {}
+                        Err(e) => self.message = Some(format!("viewport: {e}")),
                     }
                 }
                 (_, _, None) => {
@@ -1315,6 +1383,9 @@ impl eframe::App for EditorApp {
                 _ => {
                     ui.label("Rigging the head…");
                 }
+            }
+            if let Some((at, done)) = picked {
+                self.place_origin(at, done);
             }
         });
         self.prompt_window(&ctx);
@@ -1362,4 +1433,39 @@ impl EditorApp {
         }
         ctx.request_repaint();
     }
+}
+
+/// The point at rest under `ray` on the skin drawn at `skin` (same triangles): the hit on the drawn
+/// skin, carried to the rest mesh by its barycentric weights.
+pub fn pick_rest_point(
+    skin: &[Vec3],
+    rest: &[Vec3],
+    triangles: &[[u32; 3]],
+    ray: &tension_render::Ray,
+) -> Option<Vec3> {
+    if rest.len() != skin.len() {
+        return None;
+    }
+    let hit = tension_render::pick_triangle(&tension_render::MeshInput::new(skin, triangles), ray)?;
+    let t = triangles.get(hit.triangle)?;
+    let b = hit.barycentric;
+    Some(rest[t[0] as usize] * b.x + rest[t[1] as usize] * b.y + rest[t[2] as usize] * b.z)
+}
+
+/// The layout offset (cm at the reference scale) that puts an anchor on landmarks `at` at `point`
+/// on a head with landmarks `lm` and layout scale `scale`; `mirror`: the point is on the subject's
+/// left, so the offset is the one whose mirrored copy lies there (as the rig mirrors entries).
+pub fn origin_offset(point: Vec3, at: &[usize], lm: &[Vec3; 68], scale: f32, mirror: bool) -> [f32; 3] {
+    if at.is_empty() || scale.is_nan() || scale <= 0.0 {
+        return [0.0; 3];
+    }
+    let ids = at
+        .iter()
+        .map(|&i| if mirror { face::Landmarks68::mirror(i) } else { i });
+    let base = ids.map(|i| lm[i.min(67)]).sum::<Vec3>() / at.len() as f32;
+    let mut off = (point - base) / scale;
+    if mirror {
+        off.x = -off.x;
+    }
+    off.to_array()
 }

@@ -137,6 +137,8 @@ pub struct Viewport {
     /// a number that changes when it does.
     reference: Option<(Vec<Vec3>, u64)>,
     drawn: Option<DrawnKey>,
+    /// A drag picks on the face instead of turning the camera (while placing an origin).
+    pub picking: bool,
     /// Frames drawn (for tests and the status line).
     pub frames_drawn: u64,
 }
@@ -180,6 +182,7 @@ impl Viewport {
             heat: Heat::Off,
             reference: None,
             drawn: None,
+            picking: false,
             frames_drawn: 0,
         })
     }
@@ -203,6 +206,14 @@ impl Viewport {
             },
             Heat::Displacement => None,
         }
+    }
+
+    /// The camera ray through `pos` (a point in the window) of the image shown in `image_rect`,
+    /// with `pixels_per_point` pixels a point.
+    pub fn ray_at(&self, image_rect: egui::Rect, pos: egui::Pos2, pixels_per_point: f32) -> tension_render::Ray {
+        let pixel = (pos - image_rect.min) * pixels_per_point;
+        self.camera()
+            .ray(glam::Vec2::new(pixel.x, pixel.y), self.renderer.size())
     }
 
     /// Whether the landmarks are drawn.
@@ -297,7 +308,8 @@ impl Viewport {
         let image =
             egui::Image::new((id, Vec2::new(size.x as f32 / ppp, size.y as f32 / ppp))).sense(Sense::click_and_drag());
         let response = ui.add(image);
-        if response.dragged() {
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Image, true, "Viewport"));
+        if response.dragged() && !self.picking {
             let pan = response.dragged_by(egui::PointerButton::Secondary) || ui.input(|i| i.modifiers.shift);
             self.orbit.drag(response.drag_delta(), avail.y, pan);
         }

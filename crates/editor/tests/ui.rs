@@ -592,3 +592,68 @@ fn a_reference_shape_colours_the_error_and_measures_it() {
         h.state().message()
     );
 }
+
+#[test]
+fn a_click_on_the_face_places_the_selected_muscles_origin_there_on_either_side() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    let layout = h.state().project().layout.clone();
+    let i = layout
+        .muscles
+        .iter()
+        .position(|e| e.muscle == facs::Muscle::ZygomaticusMajor)
+        .expect("a zygomaticus");
+    let before = layout.muscles[i].origin.clone().expect("an origin");
+    let entry = format!("{i:2} zygomaticus_major (R+L)");
+    // The list scrolls: select the entry through its accessibility action, not a click at a place.
+    h.get_by_label(&entry).click_accesskit();
+    h.run_steps(2);
+    h.get_by_label("Place origin on the face").click();
+    h.run_steps(2);
+    let view = h.get_by_label("Viewport").rect();
+    let lm = *h.state().rest_landmarks();
+    let scale = (lm[layout.scale.from] - lm[layout.scale.to]).length() / layout.scale.reference_cm;
+    let base = |ids: &[usize]| ids.iter().map(|&k| lm[k]).sum::<glam::Vec3>() / ids.len() as f32;
+    for (fx, left) in [(0.40, false), (0.60, true)] {
+        // The front view: the image's left half is the subject's right.
+        let at = egui::pos2(view.left() + fx * view.width(), view.top() + 0.62 * view.height());
+        h.hover_at(at);
+        h.run_steps(1);
+        h.drag_at(at);
+        h.run_steps(1);
+        h.drop_at(at);
+        h.run_steps(2);
+        settle(&mut h);
+        let picked = h.state().last_pick().expect("a point on the face");
+        let origin = h.state().project().layout.muscles[i].origin.clone().expect("origin");
+        assert_ne!(origin.offset, before.offset, "the origin moved");
+        let placed = if left {
+            let ids: Vec<usize> = origin.at.iter().map(|&k| face::Landmarks68::mirror(k)).collect();
+            let o = glam::Vec3::from_array(origin.offset);
+            base(&ids) + glam::Vec3::new(-o.x, o.y, o.z) * scale
+        } else {
+            base(&origin.at) + glam::Vec3::from_array(origin.offset) * scale
+        };
+        assert!(
+            (placed - picked).length() < 1e-3,
+            "the {} side's origin is at the click: {placed} vs {picked}",
+            if left { "left" } else { "right" }
+        );
+        assert_eq!(
+            picked.x > lm[30].x,
+            left,
+            "the click is on the side it was made: {picked}"
+        );
+    }
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(1);
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(
+        h.state().project().layout.muscles[i].origin.as_ref().map(|o| o.offset),
+        Some(before.offset),
+        "undo puts it back"
+    );
+}
