@@ -67,39 +67,27 @@ fn bench(c: &mut Criterion) {
 
     let mut g = c.benchmark_group("editor");
     g.sample_size(20);
+    // From `from` (solved) to `to` in `increments`: the time to the first frame back.
+    let mut change = |from: &str, to: &str, increments: u32, iters: u64| {
+        let mut total = Duration::ZERO;
+        for _ in 0..iters {
+            let (m, r) = status(from);
+            poser.pose(m, r, increments);
+            drain(&mut poser);
+            let (m, r) = status(to);
+            let t = Instant::now();
+            let id = poser.pose(m, r, increments);
+            first_frame(&mut poser, id);
+            total += t.elapsed();
+            drain(&mut poser);
+        }
+        total
+    };
     g.bench_function("change_visible/slider_step_12C_to_12D", |b| {
-        b.iter_custom(|iters| {
-            let mut total = Duration::ZERO;
-            for _ in 0..iters {
-                let (m, r) = status("12C");
-                poser.pose(m, r, 1);
-                drain(&mut poser);
-                let (m, r) = status("12D");
-                let t = Instant::now();
-                let id = poser.pose(m, r, 1);
-                first_frame(&mut poser, id);
-                total += t.elapsed();
-                drain(&mut poser);
-            }
-            total
-        })
+        b.iter_custom(|iters| change("12C", "12D", 1, iters))
     });
     g.bench_function("change_visible/neutral_to_12E_first_increment", |b| {
-        b.iter_custom(|iters| {
-            let mut total = Duration::ZERO;
-            for _ in 0..iters {
-                let (m, r) = status("");
-                poser.pose(m, r, 4);
-                drain(&mut poser);
-                let (m, r) = status("12E");
-                let t = Instant::now();
-                let id = poser.pose(m, r, 4);
-                first_frame(&mut poser, id);
-                total += t.elapsed();
-                drain(&mut poser);
-            }
-            total
-        })
+        b.iter_custom(|iters| change("", "12E", 4, iters))
     });
     g.sample_size(10);
     g.bench_function("muscle_change_visible/zygomaticus_force", |b| {
