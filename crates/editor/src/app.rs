@@ -76,6 +76,8 @@ pub struct EditorApp {
     timeline_t: f64,
     playing: bool,
     timeline_editor: TimelineEditor,
+    /// The New from head form, while open.
+    head_form: Option<HeadForm>,
     /// Clicks and drags on the face place the selected muscle's origin.
     pick_origin: bool,
     /// The last point picked on the face, at rest, cm.
@@ -120,6 +122,13 @@ impl Default for ExportForm {
             height: 640,
         }
     }
+}
+
+/// The fields of File > New from head.
+#[derive(Clone, Debug, Default)]
+struct HeadForm {
+    mesh: String,
+    landmarks: String,
 }
 
 /// How often unsaved changes are autosaved, seconds.
@@ -274,6 +283,7 @@ impl EditorApp {
             timeline_t: 0.0,
             playing: false,
             timeline_editor: TimelineEditor::default(),
+            head_form: None,
             pick_origin: false,
             last_pick: None,
             reference: None,
@@ -582,6 +592,85 @@ impl EditorApp {
         self.pick_origin = on;
     }
 
+    /// Starts a new project on an imported head: `mesh` (OBJ in cm, glTF) with its 68 landmarks
+    /// (`landmarks`, or the glTF's extras), the shipped layout and table. The head is read first:
+    /// one that does not load, or has no landmarks, is refused with the reason and nothing changes;
+    /// so are unsaved changes (save them, or discard them with File > New, first).
+    pub fn new_from_head(&mut self, mesh: &Path, landmarks: Option<&Path>) {
+        let unsaved = if self.path.is_some() {
+            self.is_dirty()
+        } else {
+            self.history.can_undo()
+        };
+        if unsaved {
+            self.message =
+                Some("the project has unsaved changes: save them first (or File > New to discard them)".into());
+            return;
+        }
+        let head = match face::load_head(mesh, landmarks) {
+            Ok(h) => h,
+            Err(e) => {
+                self.message = Some(e.to_string());
+                return;
+            }
+        };
+        if head.landmarks.is_none() {
+            self.message = Some(format!(
+                "{}: no 68 landmarks: give a landmarks file ({{\"landmarks68\": [68 vertex ids]}})",
+                mesh.display()
+            ));
+            return;
+        }
+        let absolute = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
+        let mut project = Self::fallback_project(None);
+        project.head = HeadChoice::Mesh {
+            path: absolute(mesh),
+            landmarks: landmarks.map(absolute),
+        };
+        let rs = self.render_state.take();
+        let dir = self.autosave_dir.clone();
+        let recent = std::mem::replace(&mut self.recent, RecentFiles::load(Path::new("")));
+        *self = EditorApp::with_project(project, None, rs, dir);
+        self.recent = recent;
+        self.message = Some(format!("new project on {}", mesh.display()));
+    }
+
+    fn head_window(&mut self, ctx: &egui::Context) {
+        let Some(mut form) = self.head_form.clone() else { return };
+        let mut answer = None;
+        egui::Window::new("New project from a head")
+            .collapsible(false)
+            .show(ctx, |ui| {
+                ui.label(
+                    "A mesh (OBJ in cm, glTF) and its 68 landmarks (JSON; a glTF written by animate carries them).",
+                );
+                let l = ui.label("Mesh");
+                ui.add(egui::TextEdit::singleline(&mut form.mesh).desired_width(320.0))
+                    .labelled_by(l.id);
+                let l = ui.label("Landmarks");
+                ui.add(egui::TextEdit::singleline(&mut form.landmarks).desired_width(320.0))
+                    .labelled_by(l.id);
+                ui.horizontal(|ui| {
+                    if ui.button("Create").clicked() {
+                        answer = Some(true);
+                    }
+                    if ui.button("Cancel").clicked() {
+                        answer = Some(false);
+                    }
+                });
+            });
+        match answer {
+            Some(true) => {
+                self.head_form = None;
+                let lm = form.landmarks.trim();
+                let lm = (!lm.is_empty()).then(|| PathBuf::from(lm));
+                self.new_from_head(Path::new(form.mesh.trim()), lm.as_deref());
+            }
+            Some(false) => self.head_form = None,
+            None => self.head_form = Some(form),
+        }
+    }
+
     /// The recent projects, newest first (File > Open recent).
     pub fn recent_files(&self) -> &[PathBuf] {
         self.recent.paths()
@@ -846,6 +935,10 @@ impl EditorApp {
                     } else {
                         self.new_project();
                     }
+                    ui.close();
+                }
+                if ui.button("New from head…").clicked() {
+                    self.head_form = Some(HeadForm::default());
                     ui.close();
                 }
                 if ui.button("Open…").clicked() {
@@ -1392,6 +1485,7 @@ impl eframe::App for EditorApp {
         self.recovery_window(&ctx);
         self.poll_export();
         self.export_window(&ctx);
+        self.head_window(&ctx);
         self.autosave_tick(&ctx);
         if self.busy() {
             ctx.request_repaint();

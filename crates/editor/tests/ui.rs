@@ -657,3 +657,48 @@ fn a_click_on_the_face_places_the_selected_muscles_origin_there_on_either_side()
         "undo puts it back"
     );
 }
+
+#[test]
+fn a_new_project_on_an_imported_head_rigs_it_and_a_head_without_landmarks_is_refused() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    // A head from elsewhere: an OBJ (cm) and its landmarks file.
+    let params = face::HeadParams {
+        nose_length: face::HeadParams::default().nose_length * 1.15,
+        ..face::HeadParams::default()
+    };
+    let head = face::generate_head(&params, 1_500).expect("head");
+    let obj = dir.path().join("long.obj");
+    face::save_obj(&head.mesh, &obj).expect("obj");
+    let lm = dir.path().join("long_landmarks.json");
+    std::fs::write(&lm, format!("{{\"landmarks68\": {:?}}}", head.landmarks.0)).expect("landmarks");
+    let mut h = harness(None);
+    // Without landmarks it is refused and the project stays.
+    let before = h.state().project().clone();
+    h.state_mut().new_from_head(&obj, None);
+    h.run_steps(2);
+    assert!(
+        h.state().message().unwrap_or_default().contains("landmarks"),
+        "{:?}",
+        h.state().message()
+    );
+    assert_eq!(h.state().project(), &before);
+    // With them, the project is on that head, rigged and posable.
+    h.state_mut().new_from_head(&obj, Some(&lm));
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(
+        matches!(&h.state().project().head, editor::HeadChoice::Mesh { path, .. } if path.ends_with("long.obj")),
+        "{:?}",
+        h.state().project().head
+    );
+    assert_eq!(
+        h.state().rest().len(),
+        head.mesh.positions.len(),
+        "the imported mesh is the skin"
+    );
+    type_notation(&mut h, "12E");
+    assert!(skin_moved(h.state()) > 0.05, "and it smiles");
+}
