@@ -11,6 +11,7 @@ use facs::{ActionUnit, AuKind, AuSet, IntensityScale, Muscle, MuscleStatus, Musc
 use glam::Vec3;
 
 use crate::export::{ExportHead, ExportJob, ExportRequest};
+use crate::landmarks::{LandmarkPlacer, landmark_hint};
 use crate::poser::{HeadSource, Poser, Update};
 use crate::project::{HeadChoice, History, PoseAu, PoseSide, Project};
 use crate::recent::RecentFiles;
@@ -76,6 +77,8 @@ pub struct EditorApp {
     timeline_t: f64,
     playing: bool,
     timeline_editor: TimelineEditor,
+    /// Placing the landmarks of an imported head that has none.
+    placer: Option<LandmarkPlacer>,
     /// The New from head form, while open.
     head_form: Option<HeadForm>,
     /// Clicks and drags on the face place the selected muscle's origin.
@@ -283,6 +286,7 @@ impl EditorApp {
             timeline_t: 0.0,
             playing: false,
             timeline_editor: TimelineEditor::default(),
+            placer: None,
             head_form: None,
             pick_origin: false,
             last_pick: None,
@@ -615,10 +619,25 @@ impl EditorApp {
             }
         };
         if head.landmarks.is_none() {
-            self.message = Some(format!(
-                "{}: no 68 landmarks: give a landmarks file ({{\"landmarks68\": [68 vertex ids]}})",
-                mesh.display()
-            ));
+            // Place them by clicking, where there is a device to draw the mesh on.
+            match &self.render_state {
+                Some(rs) => match LandmarkPlacer::new(head.mesh, mesh.to_path_buf(), &rs.device, &rs.queue) {
+                    Ok(p) => {
+                        self.placer = Some(p);
+                        self.message = Some(format!(
+                            "{}: no landmarks: click the 68 on the face, in the order shown",
+                            mesh.display()
+                        ));
+                    }
+                    Err(e) => self.message = Some(format!("landmark view: {e}")),
+                },
+                None => {
+                    self.message = Some(format!(
+                        "{}: no 68 landmarks: give a landmarks file ({{\"landmarks68\": [68 vertex ids]}})",
+                        mesh.display()
+                    ))
+                }
+            }
             return;
         }
         let absolute = |p: &Path| std::fs::canonicalize(p).unwrap_or_else(|_| p.to_path_buf());
@@ -633,6 +652,59 @@ impl EditorApp {
         *self = EditorApp::with_project(project, None, rs, dir);
         self.recent = recent;
         self.message = Some(format!("new project on {}", mesh.display()));
+    }
+
+    /// The landmark placer, while an imported head's landmarks are being clicked.
+    pub fn landmark_placer(&self) -> Option<&LandmarkPlacer> {
+        self.placer.as_ref()
+    }
+
+    /// Writes the placed landmarks beside the mesh (`<mesh>_landmarks.json`) and starts the
+    /// project on the head with them.
+    pub fn save_placed_landmarks(&mut self) {
+        let Some(placer) = &self.placer else { return };
+        let mesh = placer.mesh_path.clone();
+        let stem = mesh
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let path = mesh.with_file_name(format!("{stem}_landmarks.json"));
+        match placer.save(&path) {
+            Ok(()) => {
+                self.placer = None;
+                self.new_from_head(&mesh, Some(&path));
+            }
+            Err(e) => self.message = Some(format!("landmarks: {e}")),
+        }
+    }
+
+    fn placer_panel(&mut self, ui: &mut egui::Ui) {
+        let (placed, complete) = match &self.placer {
+            Some(p) => (p.placed.len(), p.is_complete()),
+            None => return,
+        };
+        ui.label(RichText::new(format!("{} ({placed} of 68 placed)", landmark_hint(placed))).strong());
+        ui.horizontal(|ui| {
+            if ui.add_enabled(placed > 0, egui::Button::new("Undo landmark")).clicked()
+                && let Some(p) = self.placer.as_mut()
+            {
+                p.undo();
+            }
+            if ui
+                .add_enabled(complete, egui::Button::new("Save landmarks and rig"))
+                .clicked()
+            {
+                self.save_placed_landmarks();
+            }
+            if ui.button("Cancel").clicked() {
+                self.placer = None;
+            }
+        });
+        if let (Some(p), Some(rs)) = (self.placer.as_mut(), &self.render_state)
+            && let Err(e) = p.show(ui, rs)
+        {
+            self.message = Some(format!("landmark view: {e}"));
+        }
     }
 
     fn head_window(&mut self, ctx: &egui::Context) {
@@ -1442,6 +1514,10 @@ impl eframe::App for EditorApp {
             .show(ui, |ui| self.aus_panel(ui));
         egui::Panel::bottom("timeline").show(ui, |ui| self.timeline_panel(ui));
         egui::CentralPanel::default().show(ui, |ui| {
+            if self.placer.is_some() {
+                self.placer_panel(ui);
+                return;
+            }
             self.view_bar(ui);
             let status = if self.busy() {
                 "solving…".to_string()

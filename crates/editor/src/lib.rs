@@ -8,6 +8,7 @@
 
 pub mod app;
 pub mod export;
+pub mod landmarks;
 pub mod poser;
 pub mod project;
 pub mod recent;

@@ -675,7 +675,7 @@ fn a_new_project_on_an_imported_head_rigs_it_and_a_head_without_landmarks_is_ref
     let lm = dir.path().join("long_landmarks.json");
     std::fs::write(&lm, format!("{{\"landmarks68\": {:?}}}", head.landmarks.0)).expect("landmarks");
     let mut h = harness(None);
-    // Without landmarks it is refused and the project stays.
+    // Without landmarks the project stays and the landmarks are asked for, by clicking.
     let before = h.state().project().clone();
     h.state_mut().new_from_head(&obj, None);
     h.run_steps(2);
@@ -685,6 +685,10 @@ fn a_new_project_on_an_imported_head_rigs_it_and_a_head_without_landmarks_is_ref
         h.state().message()
     );
     assert_eq!(h.state().project(), &before);
+    assert!(h.state().landmark_placer().is_some(), "the landmark view is open");
+    h.get_by_label("Cancel").click();
+    h.run_steps(2);
+    assert!(h.state().landmark_placer().is_none());
     // With them, the project is on that head, rigged and posable.
     h.state_mut().new_from_head(&obj, Some(&lm));
     h.run_steps(2);
@@ -699,6 +703,84 @@ fn a_new_project_on_an_imported_head_rigs_it_and_a_head_without_landmarks_is_ref
         head.mesh.positions.len(),
         "the imported mesh is the skin"
     );
+    type_notation(&mut h, "12E");
+    assert!(skin_moved(h.state()) > 0.05, "and it smiles");
+}
+
+#[test]
+fn the_68_landmarks_of_an_imported_head_are_placed_by_clicking_and_the_head_is_rigged() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let head = face::generate_head(&face::HeadParams::default(), 1_500).expect("head");
+    let obj = dir.path().join("bare.obj");
+    face::save_obj(&head.mesh, &obj).expect("obj");
+    let mut h = harness(None);
+    h.state_mut().new_from_head(&obj, None);
+    h.run_steps(3);
+    assert!(
+        h.query_by_label_contains("landmark 0: jaw line, 1 of 17").is_some(),
+        "the first is asked for"
+    );
+    // Click where each true landmark is drawn, in order.
+    for k in 0..68 {
+        let view = h.get_by_label("Landmark view").rect();
+        let placer = h.state().landmark_placer().expect("placer");
+        let at = head.mesh.positions[head.landmarks.0[k] as usize];
+        let px = placer.camera().project(at, placer.image_size()).expect("in view");
+        let pos = view.min + egui::vec2(px.x, px.y);
+        h.hover_at(pos);
+        h.run_steps(1);
+        h.drag_at(pos);
+        h.run_steps(1);
+        h.drop_at(pos);
+        h.run_steps(1);
+        assert_eq!(
+            h.state().landmark_placer().expect("placer").placed.len(),
+            k + 1,
+            "landmark {k} placed"
+        );
+    }
+    let placed = h.state().landmark_placer().expect("placer").placed.clone();
+    let exact = placed.iter().zip(head.landmarks.0).filter(|(a, b)| **a == *b).count();
+    let far = placed
+        .iter()
+        .zip(head.landmarks.0)
+        .map(|(a, b)| (head.mesh.positions[*a as usize] - head.mesh.positions[b as usize]).length())
+        .fold(0.0f32, f32::max);
+    let off: Vec<usize> = (0..68).filter(|&k| placed[k] != head.landmarks.0[k]).collect();
+    // Clicked where each is drawn, most land on the very vertex; the others on a neighbour, where
+    // the skin is seen edge-on (the jaw line's ends) or behind the lips (the inner lip points).
+    assert!(exact >= 64, "{exact} of 68 on the very vertex; off: {off:?}");
+    assert!(far < 0.3, "every one within {far} cm of its vertex; off: {off:?}");
+    // Undo takes the last back; placing it again completes the set.
+    h.get_by_label("Undo landmark").click();
+    h.run_steps(2);
+    assert_eq!(h.state().landmark_placer().expect("placer").placed.len(), 67);
+    assert!(h.query_by_label_contains("landmark 67: inner lips, 8 of 8").is_some());
+    let view = h.get_by_label("Landmark view").rect();
+    let placer = h.state().landmark_placer().expect("placer");
+    let px = placer
+        .camera()
+        .project(head.mesh.positions[head.landmarks.0[67] as usize], placer.image_size())
+        .expect("in view");
+    let pos = view.min + egui::vec2(px.x, px.y);
+    h.hover_at(pos);
+    h.run_steps(1);
+    h.drag_at(pos);
+    h.run_steps(1);
+    h.drop_at(pos);
+    h.run_steps(2);
+    h.get_by_label("Save landmarks and rig").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert!(h.state().landmark_placer().is_none(), "{:?}", h.state().message());
+    let saved = dir.path().join("bare_landmarks.json");
+    assert!(saved.is_file(), "the landmarks are written beside the mesh");
+    let loaded = face::load_head(&obj, Some(&saved)).expect("reads back");
+    assert_eq!(loaded.landmarks.expect("landmarks").0.len(), 68);
+    assert_eq!(h.state().rest().len(), head.mesh.positions.len(), "the head is rigged");
     type_notation(&mut h, "12E");
     assert!(skin_moved(h.state()) > 0.05, "and it smiles");
 }
