@@ -49,6 +49,7 @@ enum Prompt {
     ImportTimeline,
     ExportPng,
     LoadReference,
+    ExportLayout,
 }
 
 /// The editor application.
@@ -77,6 +78,8 @@ pub struct EditorApp {
     timeline_t: f64,
     playing: bool,
     timeline_editor: TimelineEditor,
+    /// A project to open once the unsaved changes are discarded.
+    confirm_open: Option<PathBuf>,
     /// Placing the landmarks of an imported head that has none.
     placer: Option<LandmarkPlacer>,
     /// The New from head form, while open.
@@ -286,6 +289,7 @@ impl EditorApp {
             timeline_t: 0.0,
             playing: false,
             timeline_editor: TimelineEditor::default(),
+            confirm_open: None,
             placer: None,
             head_form: None,
             pick_origin: false,
@@ -596,17 +600,65 @@ impl EditorApp {
         self.pick_origin = on;
     }
 
+    /// Whether there are edits that would be lost: for a saved project, changes since the save;
+    /// for an untitled one, any edit at all.
+    pub fn has_unsaved_edits(&self) -> bool {
+        if self.path.is_some() {
+            self.is_dirty()
+        } else {
+            self.history.can_undo()
+        }
+    }
+
+    /// Opens the project at `path`, first asking whether to discard unsaved edits.
+    pub fn request_open(&mut self, path: &Path) {
+        if self.has_unsaved_edits() {
+            self.confirm_open = Some(path.to_path_buf());
+        } else {
+            self.open(path);
+        }
+    }
+
+    /// Whether the editor is asking to discard unsaved edits before opening a project.
+    pub fn asks_to_discard(&self) -> bool {
+        self.confirm_open.is_some()
+    }
+
+    /// Writes the project's layout and AU table into the folder `dir` (made if missing) as
+    /// `muscles.json` and `table.json`, each atomically: the files `animate --layout` and
+    /// `animate --table` (and `fidelity`) read.
+    pub fn export_layout(&mut self, dir: &Path) {
+        let write = |name: &str, text: String| -> Result<PathBuf, String> {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+            let path = dir.join(name);
+            let tmp = dir.join(format!(".{name}.editor-tmp"));
+            std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
+            std::fs::rename(&tmp, &path).map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                format!("{}: {e}", path.display())
+            })?;
+            Ok(path)
+        };
+        let result = write("muscles.json", self.project.layout.to_json_string())
+            .and_then(|l| write("table.json", self.table.to_json_string()).map(|t| (l, t)));
+        self.message = Some(match result {
+            Ok((l, t)) => format!(
+                "exported {} and {} (animate --layout {} --table {})",
+                l.display(),
+                t.display(),
+                l.display(),
+                t.display()
+            ),
+            Err(e) => format!("export layout: {e}"),
+        });
+    }
+
     /// Starts a new project on an imported head: `mesh` (OBJ in cm, glTF) with its 68 landmarks
     /// (`landmarks`, or the glTF's extras), the shipped layout and table. The head is read first:
     /// one that does not load, or has no landmarks, is refused with the reason and nothing changes;
     /// so are unsaved changes (save them, or discard them with File > New, first).
     pub fn new_from_head(&mut self, mesh: &Path, landmarks: Option<&Path>) {
-        let unsaved = if self.path.is_some() {
-            self.is_dirty()
-        } else {
-            self.history.can_undo()
-        };
-        if unsaved {
+        if self.has_unsaved_edits() {
             self.message =
                 Some("the project has unsaved changes: save them first (or File > New to discard them)".into());
             return;
@@ -1022,7 +1074,7 @@ impl EditorApp {
                     ui.menu_button("Open recent", |ui| {
                         for p in recent {
                             if ui.button(p.display().to_string()).clicked() {
-                                self.open(&p);
+                                self.request_open(&p);
                                 ui.close();
                             }
                         }
@@ -1050,6 +1102,10 @@ impl EditorApp {
                 }
                 if ui.button("Load reference shape…").clicked() {
                     self.prompt = Some((Prompt::LoadReference, String::new()));
+                    ui.close();
+                }
+                if ui.button("Export layout and table…").clicked() {
+                    self.prompt = Some((Prompt::ExportLayout, "layout".into()));
                     ui.close();
                 }
                 if ui.button("Export PNG…").clicked() {
@@ -1104,6 +1160,31 @@ impl EditorApp {
     }
 
     fn prompt_window(&mut self, ctx: &egui::Context) {
+        if let Some(path) = self.confirm_open.clone() {
+            let mut answer = None;
+            egui::Window::new("Unsaved changes").collapsible(false).show(ctx, |ui| {
+                ui.label(format!(
+                    "The project has unsaved changes. Discard them and open {}?",
+                    path.display()
+                ));
+                ui.horizontal(|ui| {
+                    if ui.button("Discard and open").clicked() {
+                        answer = Some(true);
+                    }
+                    if ui.button("Keep editing").clicked() {
+                        answer = Some(false);
+                    }
+                });
+            });
+            match answer {
+                Some(true) => {
+                    self.confirm_open = None;
+                    self.open(&path);
+                }
+                Some(false) => self.confirm_open = None,
+                None => {}
+            }
+        }
         if let Some(kind) = self.confirm_discard.clone() {
             let mut close = false;
             egui::Window::new("Unsaved changes").collapsible(false).show(ctx, |ui| {
@@ -1133,6 +1214,7 @@ impl EditorApp {
             Prompt::ImportTimeline => "Import timeline (facs JSON or OpenFace CSV)",
             Prompt::ExportPng => "Export the view as PNG",
             Prompt::LoadReference => "Load a reference shape (OBJ or glTF, the head's vertices in its order, cm)",
+            Prompt::ExportLayout => "Export the layout and AU table (a folder: muscles.json and table.json)",
         };
         let mut done = None;
         egui::Window::new(title).collapsible(false).show(ctx, |ui| {
@@ -1155,11 +1237,12 @@ impl EditorApp {
                 self.prompt = None;
                 let path = PathBuf::from(text.trim());
                 match kind {
-                    Prompt::Open => self.open(&path),
+                    Prompt::Open => self.request_open(&path),
                     Prompt::SaveAs => self.save_to(&path),
                     Prompt::ImportTimeline => self.import_timeline(&path),
                     Prompt::ExportPng => self.export_png(&path),
                     Prompt::LoadReference => self.load_reference(&path),
+                    Prompt::ExportLayout => self.export_layout(&path),
                 }
             }
             Some(false) => self.prompt = None,

@@ -784,3 +784,44 @@ fn the_68_landmarks_of_an_imported_head_are_placed_by_clicking_and_the_head_is_r
     type_notation(&mut h, "12E");
     assert!(skin_moved(h.state()) > 0.05, "and it smiles");
 }
+
+#[test]
+fn the_layout_and_table_export_as_animates_files_and_opening_asks_before_edits_are_lost() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let mut h = harness(None);
+    h.state_mut().edit(|p| p.layout.muscles[0].max_force *= 1.25);
+    settle(&mut h);
+    h.state_mut().export_layout(&dir.path().join("out"));
+    let layout =
+        face::rig::MuscleLayout::load(&dir.path().join("out/muscles.json")).expect("animate --layout reads it");
+    assert_eq!(layout, h.state().project().layout, "the edited layout");
+    let table = facs::MuscleTable::load(&dir.path().join("out/table.json")).expect("animate --table reads it");
+    assert_eq!(Some(table), h.state().project().table().ok(), "and the table");
+
+    // Opening another project with edits unsaved asks first; keeping them changes nothing.
+    let other = dir.path().join("other.tension.json");
+    Project::new_default(RESOLUTION)
+        .expect("project")
+        .save(&other)
+        .expect("save");
+    let edited = h.state().project().clone();
+    h.state_mut().request_open(&other);
+    h.run_steps(2);
+    assert!(h.state().asks_to_discard(), "it asks");
+    h.get_by_label("Keep editing").click();
+    h.run_steps(2);
+    assert_eq!(h.state().project(), &edited, "the edits are kept");
+    h.state_mut().request_open(&other);
+    h.run_steps(2);
+    h.get_by_label("Discard and open").click();
+    h.run_steps(2);
+    settle(&mut h);
+    assert_eq!(
+        h.state().project(),
+        &Project::load(&other).expect("load"),
+        "the other project is open"
+    );
+}
