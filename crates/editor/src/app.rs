@@ -698,11 +698,7 @@ impl EditorApp {
             path: absolute(mesh),
             landmarks: landmarks.map(absolute),
         };
-        let rs = self.render_state.take();
-        let dir = self.autosave_dir.clone();
-        let recent = std::mem::replace(&mut self.recent, RecentFiles::load(Path::new("")));
-        *self = EditorApp::with_project(project, None, rs, dir);
-        self.recent = recent;
+        self.replace_project(project, None);
         self.message = Some(format!("new project on {}", mesh.display()));
     }
 
@@ -774,14 +770,9 @@ impl EditorApp {
                 let l = ui.label("Landmarks");
                 ui.add(egui::TextEdit::singleline(&mut form.landmarks).desired_width(320.0))
                     .labelled_by(l.id);
-                ui.horizontal(|ui| {
-                    if ui.button("Create").clicked() {
-                        answer = Some(true);
-                    }
-                    if ui.button("Cancel").clicked() {
-                        answer = Some(false);
-                    }
-                });
+                if let Some(a) = ok_cancel(ui, "Create", "Cancel") {
+                    answer = Some(a);
+                }
             });
         match answer {
             Some(true) => {
@@ -811,11 +802,7 @@ impl EditorApp {
     pub fn open(&mut self, path: &Path) {
         match Project::load(path) {
             Ok(project) => {
-                let rs = self.render_state.take();
-                let dir = self.autosave_dir.clone();
-                let recent = std::mem::replace(&mut self.recent, RecentFiles::load(Path::new("")));
-                *self = EditorApp::with_project(project, Some(path.to_path_buf()), rs, dir);
-                self.recent = recent;
+                self.replace_project(project, Some(path.to_path_buf()));
                 self.remember(path);
             }
             Err(e) => self.message = Some(e.to_string()),
@@ -923,14 +910,9 @@ impl EditorApp {
                 ui.add(egui::DragValue::new(&mut form.height).range(16..=8192));
                 ui.label(format!("at {} frames/s", self.timeline_editor.fps));
             });
-            ui.horizontal(|ui| {
-                if ui.button("Export").clicked() {
-                    answer = Some(true);
-                }
-                if ui.button("Cancel").clicked() {
-                    answer = Some(false);
-                }
-            });
+            if let Some(a) = ok_cancel(ui, "Export", "Cancel") {
+                answer = Some(a);
+            }
         });
         match answer {
             Some(true) => {
@@ -1152,10 +1134,16 @@ impl EditorApp {
     }
 
     fn new_project(&mut self) {
+        self.replace_project(Self::fallback_project(None), None);
+    }
+
+    /// This window on `project` (saved at `path`) in place of the one it has: the head rigged
+    /// again, the device, the autosave folder and the recent projects kept.
+    fn replace_project(&mut self, project: Project, path: Option<PathBuf>) {
         let rs = self.render_state.take();
         let dir = self.autosave_dir.clone();
         let recent = std::mem::replace(&mut self.recent, RecentFiles::load(Path::new("")));
-        *self = EditorApp::with_project(Self::fallback_project(None), None, rs, dir);
+        *self = EditorApp::with_project(project, path, rs, dir);
         self.recent = recent;
     }
 
@@ -1167,14 +1155,9 @@ impl EditorApp {
                     "The project has unsaved changes. Discard them and open {}?",
                     path.display()
                 ));
-                ui.horizontal(|ui| {
-                    if ui.button("Discard and open").clicked() {
-                        answer = Some(true);
-                    }
-                    if ui.button("Keep editing").clicked() {
-                        answer = Some(false);
-                    }
-                });
+                if let Some(a) = ok_cancel(ui, "Discard and open", "Keep editing") {
+                    answer = Some(a);
+                }
             });
             match answer {
                 Some(true) => {
@@ -1686,6 +1669,20 @@ impl EditorApp {
         }
         ctx.request_repaint();
     }
+}
+
+/// A row of two buttons; `Some(true)` when the first is clicked, `Some(false)` for the second.
+fn ok_cancel(ui: &mut egui::Ui, ok: &str, cancel: &str) -> Option<bool> {
+    ui.horizontal(|ui| {
+        if ui.button(ok).clicked() {
+            Some(true)
+        } else if ui.button(cancel).clicked() {
+            Some(false)
+        } else {
+            None
+        }
+    })
+    .inner
 }
 
 /// The point at rest under `ray` on the skin drawn at `skin` (same triangles): the hit on the drawn

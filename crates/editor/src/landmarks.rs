@@ -210,24 +210,7 @@ impl LandmarkPlacer {
                 scene.overlays.landmarks = true;
             }
             self.renderer.render_to_texture(&scene, &self.camera(), Style::Shaded)?;
-            let view = self.renderer.texture_view();
-            let mut egui_renderer = render_state.renderer.write();
-            match self.texture {
-                Some(id) if resized => egui_renderer.update_egui_texture_from_wgpu_texture(
-                    &render_state.device,
-                    view,
-                    wgpu::FilterMode::Linear,
-                    id,
-                ),
-                Some(_) => {}
-                None => {
-                    self.texture = Some(egui_renderer.register_native_texture(
-                        &render_state.device,
-                        view,
-                        wgpu::FilterMode::Linear,
-                    ));
-                }
-            }
+            crate::viewport::show_texture(render_state, self.renderer.texture_view(), &mut self.texture, resized);
             self.drawn = Some((size, self.placed.len()));
         }
         let Some(id) = self.texture else {

@@ -121,6 +121,31 @@ pub fn error_colors(skin: &[Vec3], reference: &[Vec3], rest: &[Vec3]) -> Vec<[f3
         .collect()
 }
 
+/// Hands the renderer's texture `view` to egui: registers it the first time (into `texture`),
+/// points egui at the new one after a resize, and otherwise leaves it (egui reads the same
+/// texture, drawn again in place).
+pub(crate) fn show_texture(
+    render_state: &egui_wgpu::RenderState,
+    view: &wgpu::TextureView,
+    texture: &mut Option<egui::TextureId>,
+    resized: bool,
+) {
+    let mut egui_renderer = render_state.renderer.write();
+    match *texture {
+        Some(id) if resized => egui_renderer.update_egui_texture_from_wgpu_texture(
+            &render_state.device,
+            view,
+            wgpu::FilterMode::Linear,
+            id,
+        ),
+        Some(_) => {}
+        None => {
+            *texture =
+                Some(egui_renderer.register_native_texture(&render_state.device, view, wgpu::FilterMode::Linear));
+        }
+    }
+}
+
 /// The viewport's renderer, its texture in egui and the camera controls.
 pub struct Viewport {
     renderer: FaceRenderer,
@@ -281,24 +306,7 @@ impl Viewport {
             self.renderer.skin_colors = self.heat_colors(pose, rest);
             let camera = self.camera();
             self.renderer.render_pose_to_texture(pose, &camera, self.style)?;
-            let view = self.renderer.texture_view();
-            let mut egui_renderer = render_state.renderer.write();
-            match self.texture {
-                Some(id) if resized => egui_renderer.update_egui_texture_from_wgpu_texture(
-                    &render_state.device,
-                    view,
-                    wgpu::FilterMode::Linear,
-                    id,
-                ),
-                Some(_) => {}
-                None => {
-                    self.texture = Some(egui_renderer.register_native_texture(
-                        &render_state.device,
-                        view,
-                        wgpu::FilterMode::Linear,
-                    ));
-                }
-            }
+            show_texture(render_state, self.renderer.texture_view(), &mut self.texture, resized);
             self.drawn = Some(key);
             self.frames_drawn += 1;
         }

@@ -288,6 +288,16 @@ fn edits_left_by_a_crash_are_offered_back_from_the_autosave() {
     assert!(!editor::autosave_path(Some(&path), dir.path()).exists());
 }
 
+/// A click at `pos`: the pointer there, pressed and let go, a UI step between each.
+fn click_at(h: &mut Harness<'static, EditorApp>, pos: egui::Pos2) {
+    h.hover_at(pos);
+    h.run_steps(1);
+    h.drag_at(pos);
+    h.run_steps(1);
+    h.drop_at(pos);
+    h.run_steps(1);
+}
+
 /// Presses at `from`, moves in steps to `to` and lets go there, stepping the UI between.
 fn drag(h: &mut Harness<'static, EditorApp>, from: egui::Pos2, to: egui::Pos2) {
     h.hover_at(from);
@@ -619,12 +629,8 @@ fn a_click_on_the_face_places_the_selected_muscles_origin_there_on_either_side()
     for (fx, left) in [(0.40, false), (0.60, true)] {
         // The front view: the image's left half is the subject's right.
         let at = egui::pos2(view.left() + fx * view.width(), view.top() + 0.62 * view.height());
-        h.hover_at(at);
+        click_at(&mut h, at);
         h.run_steps(1);
-        h.drag_at(at);
-        h.run_steps(1);
-        h.drop_at(at);
-        h.run_steps(2);
         settle(&mut h);
         let picked = h.state().last_pick().expect("a point on the face");
         let origin = h.state().project().layout.muscles[i].origin.clone().expect("origin");
@@ -730,12 +736,7 @@ fn the_68_landmarks_of_an_imported_head_are_placed_by_clicking_and_the_head_is_r
         let at = head.mesh.positions[head.landmarks.0[k] as usize];
         let px = placer.camera().project(at, placer.image_size()).expect("in view");
         let pos = view.min + egui::vec2(px.x, px.y);
-        h.hover_at(pos);
-        h.run_steps(1);
-        h.drag_at(pos);
-        h.run_steps(1);
-        h.drop_at(pos);
-        h.run_steps(1);
+        click_at(&mut h, pos);
         assert_eq!(
             h.state().landmark_placer().expect("placer").placed.len(),
             k + 1,
@@ -766,12 +767,8 @@ fn the_68_landmarks_of_an_imported_head_are_placed_by_clicking_and_the_head_is_r
         .project(head.mesh.positions[head.landmarks.0[67] as usize], placer.image_size())
         .expect("in view");
     let pos = view.min + egui::vec2(px.x, px.y);
-    h.hover_at(pos);
+    click_at(&mut h, pos);
     h.run_steps(1);
-    h.drag_at(pos);
-    h.run_steps(1);
-    h.drop_at(pos);
-    h.run_steps(2);
     h.get_by_label("Save landmarks and rig").click();
     h.run_steps(2);
     settle(&mut h);
