@@ -188,12 +188,7 @@ impl LandmarkPlacer {
         ui: &mut egui::Ui,
         render_state: &egui_wgpu::RenderState,
     ) -> Result<egui::Response, RenderError> {
-        let avail = ui.available_size().max(Vec2::splat(16.0));
-        let ppp = ui.ctx().pixels_per_point();
-        let size = UVec2::new(
-            ((avail.x * ppp).round() as u32).clamp(16, 4096),
-            ((avail.y * ppp).round() as u32).clamp(16, 4096),
-        );
+        let (_, ppp, size) = crate::viewport::image_size(ui);
         if self.drawn != Some((size, self.placed.len())) {
             let resized = self.renderer.size() != size;
             if resized {

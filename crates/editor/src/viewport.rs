@@ -121,6 +121,18 @@ pub fn error_colors(skin: &[Vec3], reference: &[Vec3], rest: &[Vec3]) -> Vec<[f3
         .collect()
 }
 
+/// The space left in `ui` (points, at least 16 each way), its pixels per point, and the image
+/// size that fills it (pixels, 16-4096 each way).
+pub(crate) fn image_size(ui: &egui::Ui) -> (Vec2, f32, UVec2) {
+    let avail = ui.available_size().max(Vec2::splat(16.0));
+    let ppp = ui.ctx().pixels_per_point();
+    let size = UVec2::new(
+        ((avail.x * ppp).round() as u32).clamp(16, 4096),
+        ((avail.y * ppp).round() as u32).clamp(16, 4096),
+    );
+    (avail, ppp, size)
+}
+
 /// Hands the renderer's texture `view` to egui: registers it the first time (into `texture`),
 /// points egui at the new one after a resize, and otherwise leaves it (egui reads the same
 /// texture, drawn again in place).
@@ -282,12 +294,7 @@ impl Viewport {
         pose_id: u64,
         rest: &[Vec3],
     ) -> Result<egui::Response, RenderError> {
-        let avail = ui.available_size().max(Vec2::splat(16.0));
-        let ppp = ui.ctx().pixels_per_point();
-        let size = UVec2::new(
-            ((avail.x * ppp).round() as u32).clamp(16, 4096),
-            ((avail.y * ppp).round() as u32).clamp(16, 4096),
-        );
+        let (avail, ppp, size) = image_size(ui);
         let key = DrawnKey {
             size,
             view: self.view,
