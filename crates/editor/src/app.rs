@@ -78,6 +78,10 @@ pub struct EditorApp {
     timeline_t: f64,
     playing: bool,
     timeline_editor: TimelineEditor,
+    /// The insertion brush, while painting.
+    brush: Option<Brush>,
+    /// The painting of a drag under way (the project gets it when the drag ends).
+    paint_preview: Option<face::rig::PaintedInsertion>,
     /// A project to open once the unsaved changes are discarded.
     confirm_open: Option<PathBuf>,
     /// Placing the landmarks of an imported head that has none.
@@ -135,6 +139,27 @@ impl Default for ExportForm {
 struct HeadForm {
     mesh: String,
     landmarks: String,
+}
+
+/// The insertion brush: where a click or drag on the face paints the selected muscle's insertion.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Brush {
+    /// Radius on the skin, cm.
+    pub radius_cm: f32,
+    /// How much weight one dab adds (or takes) at the centre, falling smoothly to none at the radius.
+    pub strength: f32,
+    /// Take weight away instead.
+    pub erase: bool,
+}
+
+impl Default for Brush {
+    fn default() -> Self {
+        Self {
+            radius_cm: 0.8,
+            strength: 0.5,
+            erase: false,
+        }
+    }
 }
 
 /// How often unsaved changes are autosaved, seconds.
@@ -289,6 +314,8 @@ impl EditorApp {
             timeline_t: 0.0,
             playing: false,
             timeline_editor: TimelineEditor::default(),
+            brush: None,
+            paint_preview: None,
             confirm_open: None,
             placer: None,
             head_form: None,
@@ -437,6 +464,9 @@ impl EditorApp {
             self.request_pose(increments);
         }
         self.notation = project_notation(&self.project);
+        if self.brush.is_some() {
+            self.show_paint();
+        }
     }
 
     /// Undoes the last edit.
@@ -588,6 +618,123 @@ impl EditorApp {
             let (m, r) = self.status();
             self.poser.rig(edited, self.table.clone(), m, r);
         }
+    }
+
+    /// Turns the insertion brush on (with these settings) or off; the heat map shows the painted
+    /// weights while it is on.
+    pub fn set_brush(&mut self, brush: Option<Brush>) {
+        self.brush = brush;
+        self.paint_preview = None;
+        if brush.is_some() {
+            self.pick_origin = false;
+        }
+        self.show_paint();
+    }
+
+    /// The insertion brush, while painting.
+    pub fn brush(&self) -> Option<Brush> {
+        self.brush
+    }
+
+    /// Shows the selected entry's painting (or the drag's preview) in the viewport's heat map.
+    fn show_paint(&mut self) {
+        let n = self.rest.len();
+        let painted = self.paint_preview.clone().or_else(|| {
+            self.selected_muscle
+                .and_then(|i| self.project.layout.muscles.get(i))
+                .and_then(|e| e.painted.clone())
+        });
+        let on = self.brush.is_some();
+        if let Some(v) = self.viewport.as_mut() {
+            if on {
+                let mut w = vec![0.0f32; n];
+                for (i, x) in painted.iter().flat_map(|p| p.weights.iter()).copied() {
+                    if let Some(slot) = w.get_mut(i as usize) {
+                        *slot = x;
+                    }
+                }
+                v.set_paint(Some(w));
+                v.heat = Heat::Painted;
+            } else if v.heat == Heat::Painted {
+                v.heat = Heat::Off;
+            }
+        }
+    }
+
+    /// One dab of the brush at `at` (a point on the skin at rest, cm) on the selected linear
+    /// muscle's painted insertion: every skin point within the radius gains (or, erasing, loses)
+    /// `strength` times a smooth falloff `(1 - (d / r)^2)^2`, weights kept in [0, 1] and those
+    /// below 0.01 dropped. A dab on the subject's left paints the mirror image (the entry's own
+    /// side; the rig mirrors it). `commit`: one undoable edit (re-rigged); else a preview of a drag.
+    pub fn paint_at(&mut self, at: Vec3, commit: bool) {
+        self.last_pick = Some(at);
+        let Some(brush) = self.brush else { return };
+        let Some(i) = self.selected_muscle.filter(|&i| i < self.project.layout.muscles.len()) else {
+            self.message = Some("select a linear muscle to paint its insertion".into());
+            return;
+        };
+        let entry = &self.project.layout.muscles[i];
+        if entry.kind != LayoutKind::Linear {
+            self.message = Some(format!(
+                "{} is a ring: only a linear muscle's insertion is painted",
+                entry.muscle.name()
+            ));
+            return;
+        }
+        let n = self.rest.len();
+        let mut map: std::collections::BTreeMap<u32, f32> = self
+            .paint_preview
+            .clone()
+            .or_else(|| entry.painted.clone())
+            .filter(|p| p.vertex_count == n)
+            .map(|p| p.weights.into_iter().collect())
+            .unwrap_or_default();
+        let lm = &self.rest_landmarks;
+        let mid_x = (27..31).map(|k| lm[k].x).sum::<f32>() / 4.0;
+        let at = if !entry.midline && at.x > mid_x {
+            Vec3::new(2.0 * mid_x - at.x, at.y, at.z)
+        } else {
+            at
+        };
+        let r = brush.radius_cm.max(1.0e-3);
+        for (k, p) in self.rest.iter().enumerate() {
+            let d = (*p - at).length();
+            if d >= r {
+                continue;
+            }
+            let t = d / r;
+            let dab = brush.strength * (1.0 - t * t).powi(2);
+            let w = map.get(&(k as u32)).copied().unwrap_or(0.0);
+            let w = if brush.erase { w - dab } else { w + dab }.clamp(0.0, 1.0);
+            if w < 0.01 {
+                map.remove(&(k as u32));
+            } else {
+                map.insert(k as u32, w);
+            }
+        }
+        let painted = (!map.is_empty()).then(|| face::rig::PaintedInsertion {
+            vertex_count: n,
+            weights: map.into_iter().collect(),
+        });
+        if commit {
+            self.paint_preview = None;
+            self.edit(|p| p.layout.muscles[i].painted = painted);
+        } else {
+            let mut edited = self.project.layout.clone();
+            edited.muscles[i].painted = painted.clone();
+            self.paint_preview = Some(painted.unwrap_or(face::rig::PaintedInsertion {
+                vertex_count: n,
+                weights: Vec::new(),
+            }));
+            let (m, r) = self.status();
+            self.poser.rig(edited, self.table.clone(), m, r);
+        }
+        self.show_paint();
+    }
+
+    /// The viewport's camera and image size now (for tests that click where a point is drawn).
+    pub fn viewport_camera(&self) -> Option<(tension_render::Camera, glam::UVec2)> {
+        self.viewport.as_ref().map(|v| (v.camera(), v.image_size()))
     }
 
     /// The last point picked on the face (at rest, cm).
@@ -1235,6 +1382,7 @@ impl EditorApp {
 
     fn muscles_panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("Muscles");
+        let mut select = None;
         egui::ScrollArea::vertical()
             .id_salt("muscle list")
             .max_height(ui.available_height() * 0.45)
@@ -1243,11 +1391,18 @@ impl EditorApp {
                     let side = if e.midline { "midline" } else { "R+L" };
                     let text = format!("{i:2} {} ({side})", e.muscle.name());
                     if ui.selectable_label(self.selected_muscle == Some(i), text).clicked() {
-                        self.selected_muscle = Some(i);
-                        self.contraction = 0.0;
+                        select = Some(i);
                     }
                 }
             });
+        if let Some(i) = select {
+            self.selected_muscle = Some(i);
+            self.contraction = 0.0;
+            self.paint_preview = None;
+            if self.brush.is_some() {
+                self.show_paint();
+            }
+        }
         ui.horizontal(|ui| {
             if ui.button("New muscle").clicked() {
                 let entry = new_entry();
@@ -1277,6 +1432,7 @@ impl EditorApp {
         };
         let mut e = self.project.layout.muscles[i].clone();
         let mut commit = false;
+        let mut clear_paint = false;
         egui::ComboBox::from_label("Muscle")
             .selected_text(e.muscle.name())
             .show_ui(ui, |ui| {
@@ -1306,9 +1462,39 @@ impl EditorApp {
         match e.kind {
             LayoutKind::Linear => {
                 drag(ui, "Spread cm", &mut e.spread_cm, 0.0..=10.0, 0.01);
-                if e.origin.is_some() {
-                    ui.toggle_value(&mut self.pick_origin, "Place origin on the face")
-                        .on_hover_text("click or drag on the face: the origin goes onto the bone under that point");
+                if e.origin.is_some()
+                    && ui
+                        .toggle_value(&mut self.pick_origin, "Place origin on the face")
+                        .on_hover_text("click or drag on the face: the origin goes onto the bone under that point")
+                        .changed()
+                    && self.pick_origin
+                {
+                    self.set_brush(None);
+                }
+                let mut painting = self.brush.is_some();
+                if ui
+                    .toggle_value(&mut painting, "Paint insertion")
+                    .on_hover_text("click or drag on the face to paint where this muscle pulls the skin")
+                    .changed()
+                {
+                    self.set_brush(painting.then(Brush::default));
+                }
+                if let Some(mut brush) = self.brush {
+                    ui.horizontal(|ui| {
+                        let l = ui.label("Brush radius cm");
+                        ui.add(egui::DragValue::new(&mut brush.radius_cm).range(0.1..=5.0).speed(0.01))
+                            .labelled_by(l.id);
+                        let l = ui.label("Strength");
+                        ui.add(egui::DragValue::new(&mut brush.strength).range(0.01..=1.0).speed(0.01))
+                            .labelled_by(l.id);
+                        ui.toggle_value(&mut brush.erase, "Erase");
+                    });
+                    self.brush = Some(brush);
+                    if e.painted.is_some() && ui.button("Clear painting").clicked() {
+                        clear_paint = true;
+                    }
+                    let n = e.painted.as_ref().map_or(0, |p| p.weights.len());
+                    ui.label(format!("{n} skin points painted"));
                 }
                 for (name, a) in [("Insertion", e.insertion.as_mut()), ("Origin", e.origin.as_mut())] {
                     if let Some(a) = a {
@@ -1329,6 +1515,10 @@ impl EditorApp {
                     drag(ui, "Semi-axis y cm", &mut ax[1], 0.1..=20.0, 0.01);
                 }
             }
+        }
+        if clear_paint {
+            e.painted = None;
+            commit = true;
         }
         if commit && e != self.project.layout.muscles[i] {
             self.edit(|p| p.layout.muscles[i] = e);
@@ -1563,6 +1753,7 @@ fn new_entry() -> MuscleEntry {
         max_force: 0.5,
         midline: false,
         note: Some("added in the editor".into()),
+        painted: None,
     }
 }
 
@@ -1594,9 +1785,10 @@ impl eframe::App for EditorApp {
             let mut picked = None;
             match (&mut self.viewport, &self.pose, &self.render_state) {
                 (Some(v), Some(pose), Some(rs)) => {
-                    v.picking = self.pick_origin;
+                    let picking = self.pick_origin || self.brush.is_some();
+                    v.picking = picking;
                     match v.show(ui, rs, pose, self.pose_id, &self.rest) {
-                        Ok(r) if self.pick_origin && (r.clicked() || r.dragged() || r.drag_stopped()) => {
+                        Ok(r) if picking && (r.clicked() || r.dragged() || r.drag_stopped()) => {
                             let done = r.clicked() || r.drag_stopped();
                             let hit = match (r.interact_pointer_pos(), self.face.as_deref()) {
                                 (Some(p), Some(face)) => {
@@ -1620,7 +1812,11 @@ impl eframe::App for EditorApp {
                 }
             }
             if let Some((at, done)) = picked {
-                self.place_origin(at, done);
+                if self.brush.is_some() {
+                    self.paint_at(at, done);
+                } else {
+                    self.place_origin(at, done);
+                }
             }
         });
         self.prompt_window(&ctx);

@@ -76,6 +76,8 @@ pub enum Heat {
     Displacement,
     /// How far each point is from the loaded reference shape (blue on it, red the farthest).
     Error,
+    /// The selected muscle's painted insertion weights (blue none, red 1).
+    Painted,
 }
 
 /// A heat colour for `t` in [0, 1]: blue, cyan, green, yellow, red.
@@ -173,6 +175,9 @@ pub struct Viewport {
     /// The reference shape [`Heat::Error`] compares with (skin positions in the mesh's order), and
     /// a number that changes when it does.
     reference: Option<(Vec<Vec3>, u64)>,
+    /// The painted weights [`Heat::Painted`] shows (one per skin point), and a number that
+    /// changes when they do.
+    paint: Option<(Vec<f32>, u64)>,
     drawn: Option<DrawnKey>,
     /// A drag picks on the face instead of turning the camera (while placing an origin).
     pub picking: bool,
@@ -189,6 +194,7 @@ struct DrawnKey {
     orbit: Orbit,
     heat: Heat,
     reference: u64,
+    paint: u64,
     landmarks: bool,
     pose: u64,
 }
@@ -218,6 +224,7 @@ impl Viewport {
             orbit: Orbit::default(),
             heat: Heat::Off,
             reference: None,
+            paint: None,
             drawn: None,
             picking: false,
             frames_drawn: 0,
@@ -230,6 +237,17 @@ impl Viewport {
         self.reference = reference.map(|r| (r, n));
     }
 
+    /// The size of the image drawn last, pixels.
+    pub fn image_size(&self) -> UVec2 {
+        self.renderer.size()
+    }
+
+    /// Sets the painted weights [`Heat::Painted`] shows (or none).
+    pub fn set_paint(&mut self, weights: Option<Vec<f32>>) {
+        let n = self.paint.as_ref().map_or(0, |r| r.1) + 1;
+        self.paint = weights.map(|w| (w, n));
+    }
+
     /// The skin colours of the heat map for `pose` (none: the skin's own).
     fn heat_colors(&self, pose: &FacePose, rest: &[Vec3]) -> Option<Vec<[f32; 3]>> {
         match self.heat {
@@ -239,6 +257,10 @@ impl Viewport {
                 Some((r, _)) if r.len() == pose.skin.len() && rest.len() == r.len() => {
                     Some(error_colors(&pose.skin, r, rest))
                 }
+                _ => None,
+            },
+            Heat::Painted => match &self.paint {
+                Some((w, _)) if w.len() == pose.skin.len() => Some(w.iter().map(|&v| heat_color(v)).collect()),
                 _ => None,
             },
             Heat::Displacement => None,
@@ -302,6 +324,7 @@ impl Viewport {
             orbit: self.orbit,
             heat: self.heat,
             reference: self.reference.as_ref().map_or(0, |r| r.1),
+            paint: self.paint.as_ref().map_or(0, |r| r.1),
             landmarks: self.renderer.show_landmarks,
             pose: pose_id,
         };

@@ -822,3 +822,86 @@ fn the_layout_and_table_export_as_animates_files_and_opening_asks_before_edits_a
         "the other project is open"
     );
 }
+
+#[test]
+fn a_muscle_is_painted_with_the_brush_and_pulls_the_painted_skin() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    let layout = h.state().project().layout.clone();
+    let i = layout
+        .muscles
+        .iter()
+        .position(|e| e.muscle == facs::Muscle::ZygomaticusMajor)
+        .expect("a zygomaticus");
+    h.get_by_label(&format!("{i:2} zygomaticus_major (R+L)"))
+        .click_accesskit();
+    h.run_steps(2);
+    h.get_by_label("Paint insertion").click();
+    h.run_steps(2);
+    assert!(h.state().brush().is_some(), "the brush is on");
+    // Dab the right temple, beside the brow's outer end (far from where the muscle inserts).
+    let lm = *h.state().rest_landmarks();
+    let target = lm[17] + glam::Vec3::new(-0.3, 0.8, 0.3);
+    let (camera, size) = h.state().viewport_camera().expect("a viewport");
+    let px = camera.project(target, size).expect("in view");
+    let view = h.get_by_label("Viewport").rect();
+    click_at(&mut h, view.min + egui::vec2(px.x, px.y));
+    h.run_steps(1);
+    settle(&mut h);
+    let painted = h.state().project().layout.muscles[i]
+        .painted
+        .clone()
+        .expect("a painting");
+    let rest = h.state().rest().to_vec();
+    let picked = h.state().last_pick().expect("a dab");
+    assert!(painted.weights.len() >= 3, "{} points painted", painted.weights.len());
+    assert!(
+        painted
+            .weights
+            .iter()
+            .all(|&(v, w)| (rest[v as usize] - picked).length() < 0.8 && w > 0.0 && w <= 1.0),
+        "only points within the brush's radius, weights in (0, 1]"
+    );
+    // Contracting the muscle now pulls the painted temple.
+    let top = painted
+        .weights
+        .iter()
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|&(v, _)| v as usize)
+        .expect("a point");
+    h.get_by_role_and_label(Role::Slider, "Contraction")
+        .set_value_accesskit(1.0);
+    h.run_steps(2);
+    settle(&mut h);
+    let moved = (h.state().pose().expect("pose").skin[top] - rest[top]).length();
+    assert!(moved > 0.03, "the painted point moves {moved} cm");
+    // Erasing there takes the weight away; undo brings the painting back.
+    h.get_by_label("Erase").click();
+    h.run_steps(2);
+    for _ in 0..3 {
+        click_at(&mut h, view.min + egui::vec2(px.x, px.y));
+        h.run_steps(1);
+    }
+    settle(&mut h);
+    let left = h.state().project().layout.muscles[i]
+        .painted
+        .as_ref()
+        .map_or(0, |p| p.weights.len());
+    assert!(
+        left < painted.weights.len(),
+        "erased: {left} of {} points left",
+        painted.weights.len()
+    );
+    for _ in 0..3 {
+        h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+        h.run_steps(1);
+    }
+    h.run_steps(1);
+    assert_eq!(
+        h.state().project().layout.muscles[i].painted.as_ref(),
+        Some(&painted),
+        "undo brings it back"
+    );
+}

@@ -944,44 +944,57 @@ fn build_entry(
     let (pos, nrm) = (surf.pos, surf.nrm);
     let mut fibers = Vec::new();
     let mut head_k = Vec::new();
-    let mut add_fiber = |b: &mut NetBuilder, skin_at: Vec3, anchor: u32| -> Result<(), RigError> {
-        let v = surface_vertex(pos, nrm, surf.eligible, skin_at).ok_or_else(no_surface)? as usize;
-        // An insertion is a patch of skin, not a point: on a coarse mesh it spans at least
-        // `MIN_INSERTION_EDGES` of the mesh's edges at the insertion, so the pull is spread over
-        // rings of vertices the mesh can bend smoothly (a point load shows as a one-vertex spike).
-        let reach = anatomical_reach.max(MIN_INSERTION_EDGES * mean_edge(pos, surf.ring, v));
-        let mut heads = Vec::new();
-        let mut ks = Vec::new();
-        // Heads spread along the skin (not across the mouth or an eye to the other lip).
-        let (dist, _) = estimate::geodesic(pos, surf.ring, &[(v as u32, 0)], reach, surf.eligible);
-        for (i, &d) in dist.iter().enumerate() {
-            if !surf.eligible[i] || d >= reach || nrm[i].dot(nrm[v]) < 0.3 {
-                continue;
+    let mut add_fiber =
+        |b: &mut NetBuilder, skin_at: Vec3, anchor: u32, painted: Option<&[(u32, f32)]>| -> Result<(), RigError> {
+            let v = surface_vertex(pos, nrm, surf.eligible, skin_at).ok_or_else(no_surface)? as usize;
+            // An insertion is a patch of skin, not a point: on a coarse mesh it spans at least
+            // `MIN_INSERTION_EDGES` of the mesh's edges at the insertion, so the pull is spread over
+            // rings of vertices the mesh can bend smoothly (a point load shows as a one-vertex spike).
+            let reach = anatomical_reach.max(MIN_INSERTION_EDGES * mean_edge(pos, surf.ring, v));
+            let mut heads = Vec::new();
+            let mut ks = Vec::new();
+            // A painted insertion: its points, with their painted weights.
+            for &(i, w) in painted.unwrap_or(&[]) {
+                let i = i as usize;
+                if i < pos.len() && surf.eligible[i] {
+                    heads.push(i as u32);
+                    ks.push(cfg.muscle_head.stiffness * surf.area[i] * w);
+                }
             }
-            let mut w = head_weight(d, reach);
-            if !e.midline {
-                w *= midline.own_side_weight(mirror, cfg.midline_band_cm * s, cfg.midline_reach, pos[i]);
+            // Heads spread along the skin (not across the mouth or an eye to the other lip).
+            let (dist, _) = if heads.is_empty() {
+                estimate::geodesic(pos, surf.ring, &[(v as u32, 0)], reach, surf.eligible)
+            } else {
+                (Vec::new(), Vec::new())
+            };
+            for (i, &d) in dist.iter().enumerate() {
+                if !surf.eligible[i] || d >= reach || nrm[i].dot(nrm[v]) < 0.3 {
+                    continue;
+                }
+                let mut w = head_weight(d, reach);
+                if !e.midline {
+                    w *= midline.own_side_weight(mirror, cfg.midline_band_cm * s, cfg.midline_reach, pos[i]);
+                }
+                if w < 0.02 {
+                    continue;
+                }
+                heads.push(i as u32);
+                ks.push(cfg.muscle_head.stiffness * surf.area[i] * w);
             }
-            if w < 0.02 {
-                continue;
+            if heads.is_empty() {
+                heads.push(v as u32);
+                ks.push(cfg.muscle_head.stiffness * surf.area[v].max(1.0e-4));
             }
-            heads.push(i as u32);
-            ks.push(cfg.muscle_head.stiffness * surf.area[i] * w);
-        }
-        if heads.is_empty() {
-            heads.push(v as u32);
-            ks.push(cfg.muscle_head.stiffness * surf.area[v].max(1.0e-4));
-        }
-        let mp = b.add_point(pos[v] - nrm[v] * (0.4 * surf.depth[v]), PointKind::Muscle)?;
-        b.set_floor(mp, surf.bone_start + v as u32, nrm[v])?;
-        fibers.push(Fiber {
-            muscle_point: mp,
-            anchor,
-            heads,
-        });
-        head_k.push(ks);
-        Ok(())
-    };
+            let mp = b.add_point(pos[v] - nrm[v] * (0.4 * surf.depth[v]), PointKind::Muscle)?;
+            b.set_floor(mp, surf.bone_start + v as u32, nrm[v])?;
+            fibers.push(Fiber {
+                muscle_point: mp,
+                anchor,
+                heads,
+            });
+            head_k.push(ks);
+            Ok(())
+        };
     match e.kind {
         LayoutKind::Linear => {
             let (Some(o), Some(ins)) = (&e.origin, &e.insertion) else {
@@ -993,15 +1006,26 @@ fn build_entry(
             let pull = (origin - pos[v]).normalize_or(Vec3::Y);
             let across = pull.cross(nrm[v]).normalize_or(Vec3::X);
             let nf = e.fibers as usize;
-            for f in 0..nf {
-                let t = if nf > 1 { f as f32 / (nf - 1) as f32 - 0.5 } else { 0.0 };
-                let shift = across * (t * e.spread_cm * s);
-                let (o_pt, on_jaw) = surf.onto_bone(origin + shift).ok_or_else(no_surface)?;
+            let shifts: Vec<Vec3> = (0..nf)
+                .map(|f| {
+                    let t = if nf > 1 { f as f32 / (nf - 1) as f32 - 0.5 } else { 0.0 };
+                    across * (t * e.spread_cm * s)
+                })
+                .collect();
+            let painted = painted_by_fiber(
+                e,
+                mirror,
+                lm,
+                pos,
+                &shifts.iter().map(|d| insertion + *d).collect::<Vec<_>>(),
+            );
+            for (f, shift) in shifts.iter().enumerate() {
+                let (o_pt, on_jaw) = surf.onto_bone(origin + *shift).ok_or_else(no_surface)?;
                 let anchor = b.add_point(o_pt, PointKind::Bone)?;
                 if on_jaw {
                     jaw_points.push(anchor);
                 }
-                add_fiber(b, insertion + shift, anchor)?;
+                add_fiber(b, insertion + *shift, anchor, painted.as_ref().map(|p| p[f].as_slice()))?;
             }
         }
         LayoutKind::Sphincter => {
@@ -1023,11 +1047,50 @@ fn build_entry(
                 };
                 let a = (from + t * (to - from)).to_radians();
                 let ring = centre + Vec3::new(lateral * a.cos() * ax * s, a.sin() * ay * s, 0.0);
-                add_fiber(b, ring, anchor)?;
+                add_fiber(b, ring, anchor, None)?;
             }
         }
     }
     Ok((fibers, head_k))
+}
+
+/// A painted insertion's points for each fiber of entry `e` (on the mirrored side, the mirror
+/// images of the painted points): each point goes to the fiber whose insertion is nearest. `None`
+/// when the entry is not painted or was painted on a mesh of another vertex count.
+fn painted_by_fiber(
+    e: &MuscleEntry,
+    mirror: bool,
+    lm: &[Vec3; 68],
+    pos: &[Vec3],
+    insertions: &[Vec3],
+) -> Option<Vec<Vec<(u32, f32)>>> {
+    let p = e
+        .painted
+        .as_ref()
+        .filter(|p| p.vertex_count == pos.len() && !p.weights.is_empty())?;
+    let mid_x = (27..31).map(|k| lm[k].x).sum::<f32>() / 4.0;
+    let mut out = vec![Vec::new(); insertions.len().max(1)];
+    for &(v, w) in &p.weights {
+        let Some(&at) = pos.get(v as usize) else { continue };
+        let (v, at) = if mirror {
+            let m = Vec3::new(2.0 * mid_x - at.x, at.y, at.z);
+            let nearest = pos
+                .iter()
+                .enumerate()
+                .min_by(|a, b| (*a.1 - m).length_squared().total_cmp(&(*b.1 - m).length_squared()))
+                .map(|(i, _)| i as u32)?;
+            (nearest, pos[nearest as usize])
+        } else {
+            (v, at)
+        };
+        let f = insertions
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (*a.1 - at).length_squared().total_cmp(&(*b.1 - at).length_squared()))
+            .map_or(0, |(f, _)| f);
+        out[f].push((v, w));
+    }
+    Some(out)
 }
 
 /// How far below the condyles the mandible's full-opening centre of rotation lies, cm: Mehl's 32.4

@@ -76,7 +76,27 @@ pub struct MuscleEntry {
     /// Free text.
     #[serde(default)]
     pub note: Option<String>,
+    /// An insertion painted on one mesh (linear): its skin points and their weights, which take
+    /// the place of the heads around the insertion (the editor's brush writes it). It applies to
+    /// the mesh it was painted on (the same vertex count); on another the heads around the
+    /// insertion are used.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub painted: Option<PaintedInsertion>,
 }
+
+/// Skin points of one mesh with weights: where a linear muscle inserts, painted.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaintedInsertion {
+    /// Vertex count of the mesh the ids are of.
+    pub vertex_count: usize,
+    /// `[vertex, weight]` pairs on the entry's own side (the subject's right, or the midline),
+    /// weights in (0, 1]; the mirrored entry takes the mirror images of these points.
+    pub weights: Vec<(u32, f32)>,
+}
+
+/// Most points one painted insertion may hold.
+pub const MAX_PAINTED: usize = 1_000_000;
 
 /// The distance the layout's offsets scale with.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -322,6 +342,28 @@ impl MuscleLayout {
                     }
                 } else if m.fibers < 3 {
                     return Err(bad("a sphincter needs at least 3 fibers"));
+                }
+            }
+            if let Some(p) = &m.painted {
+                if m.kind != LayoutKind::Linear {
+                    return Err(bad("painted is for a linear muscle"));
+                }
+                if p.vertex_count == 0 || p.vertex_count > 4_000_000 {
+                    return Err(bad("painted.vertex_count must be 1-4000000"));
+                }
+                if p.weights.len() > MAX_PAINTED.min(p.vertex_count) {
+                    return Err(bad("painted.weights lists more points than the mesh has"));
+                }
+                if let Some((k, (v, w))) = p
+                    .weights
+                    .iter()
+                    .enumerate()
+                    .find(|(_, (v, w))| *v as usize >= p.vertex_count || !(w.is_finite() && *w > 0.0 && *w <= 1.0))
+                {
+                    return Err(bad(&format!(
+                        "painted.weights[{k}] = [{v}, {w}]: a vertex below {} with a weight in (0, 1]",
+                        p.vertex_count
+                    )));
                 }
             }
             if m.fibers == 0 || m.fibers > 64 {
