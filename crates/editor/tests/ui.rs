@@ -905,3 +905,21 @@ fn a_muscle_is_painted_with_the_brush_and_pulls_the_painted_skin() {
         "undo brings it back"
     );
 }
+
+/// The window as drawn on lavapipe, compared with the snapshots in `tests/snapshots/` (egui_kittest's
+/// image diff; `UPDATE_SNAPSHOTS=1 cargo test -p editor --test ui` writes new ones after a change
+/// that is meant to show).
+#[test]
+fn the_window_looks_as_its_snapshots_at_rest_and_smiling() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    h.remove_cursor();
+    h.run_steps(2);
+    h.snapshot("editor_neutral");
+    type_notation(&mut h, "12E");
+    h.remove_cursor();
+    h.run_steps(2);
+    h.snapshot("editor_12E");
+}
