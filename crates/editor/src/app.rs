@@ -78,6 +78,8 @@ pub struct EditorApp {
     timeline_t: f64,
     playing: bool,
     timeline_editor: TimelineEditor,
+    /// Which side the AU sliders pose.
+    slider_side: PoseSide,
     /// The insertion brush, while painting.
     brush: Option<Brush>,
     /// The painting of a drag under way (the project gets it when the drag ends).
@@ -314,6 +316,7 @@ impl EditorApp {
             timeline_t: 0.0,
             playing: false,
             timeline_editor: TimelineEditor::default(),
+            slider_side: PoseSide::Both,
             brush: None,
             paint_preview: None,
             confirm_open: None,
@@ -1409,6 +1412,11 @@ impl EditorApp {
                 self.edit(|p| p.layout.muscles.push(entry));
                 self.selected_muscle = Some(self.project.layout.muscles.len() - 1);
             }
+            if ui.button("New ring").clicked() {
+                let entry = new_ring();
+                self.edit(|p| p.layout.muscles.push(entry));
+                self.selected_muscle = Some(self.project.layout.muscles.len() - 1);
+            }
             if let Some(i) = self.selected_muscle.filter(|&i| i < self.project.layout.muscles.len()) {
                 if ui.button("Duplicate").clicked() {
                     self.edit(|p| {
@@ -1554,6 +1562,17 @@ impl EditorApp {
             ui.label(RichText::new(err.clone()).color(Color32::from_rgb(230, 80, 60)));
         }
         ui.separator();
+        ui.horizontal(|ui| {
+            ui.label("Sliders pose");
+            for (side, name) in [
+                (PoseSide::Both, "both sides"),
+                (PoseSide::Right, "R"),
+                (PoseSide::Left, "L"),
+            ] {
+                ui.selectable_value(&mut self.slider_side, side, name);
+            }
+        });
+        let slider_side = self.slider_side;
         let current = self.project.intensities();
         egui::ScrollArea::vertical()
             .id_salt("au list")
@@ -1576,14 +1595,16 @@ impl EditorApp {
                             self.selected_au = Some(au);
                         }
                     });
-                    let mut both = current.get(au, facs::Laterality::Both);
+                    // One side where the AU can be scored on one (a bilateral one stays both).
+                    let side = if info.unilateral { slider_side } else { PoseSide::Both };
+                    let mut both = current.get(au, side.laterality());
                     ui.horizontal(|ui| {
                         let l = ui.label(format!("AU{} intensity", au.number()));
                         let r = ui.add(egui::Slider::new(&mut both, 0.0..=1.0)).labelled_by(l.id);
                         if r.changed() {
                             let v = both;
                             let before = self.project.clone();
-                            set_pose_value(&mut self.project, au, PoseSide::Both, v);
+                            set_pose_value(&mut self.project, au, side, v);
                             if r.dragged() {
                                 // Live while dragging: one increment each move, recorded on release.
                                 self.after_change(&before, 1);
@@ -1751,6 +1772,30 @@ fn new_entry() -> MuscleEntry {
         spread_cm: 0.5,
         head_radius_cm: 0.45,
         max_force: 0.5,
+        midline: false,
+        note: Some("added in the editor".into()),
+        painted: None,
+    }
+}
+
+/// A new sphincter entry: a ring round the right eye (mirrored to the left), whole, 8 fibres.
+fn new_ring() -> MuscleEntry {
+    MuscleEntry {
+        muscle: Muscle::OrbicularisOculiPalpebral,
+        kind: LayoutKind::Sphincter,
+        origin: None,
+        insertion: None,
+        centre: Some(Anchor {
+            at: vec![36, 37, 38, 39, 40, 41],
+            offset: [0.0, 0.0, 0.0],
+        }),
+        semi_axes_cm: Some([2.2, 1.6]),
+        normal: None,
+        arc_deg: None,
+        fibers: 8,
+        spread_cm: 0.0,
+        head_radius_cm: 0.4,
+        max_force: 0.4,
         midline: false,
         note: Some("added in the editor".into()),
         painted: None,

@@ -923,3 +923,53 @@ fn the_window_looks_as_its_snapshots_at_rest_and_smiling() {
     h.run_steps(2);
     h.snapshot("editor_12E");
 }
+
+#[test]
+fn sliders_pose_one_side_and_a_new_ring_tightens_the_skin_it_circles() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    h.get_by_label("R").click();
+    h.run_steps(2);
+    h.get_by_role_and_label(Role::Slider, "AU12 intensity")
+        .set_value_accesskit(1.0);
+    h.run_steps(2);
+    settle(&mut h);
+    let pose = &h.state().project().pose;
+    assert_eq!(pose.len(), 1);
+    assert_eq!(
+        pose[0].side,
+        editor::project::PoseSide::Right,
+        "the right side is posed"
+    );
+    let app = h.state();
+    let lm = app.pose().expect("pose").landmarks;
+    let rest = app.rest_landmarks();
+    let (right, left) = (lm[48].y - rest[48].y, lm[54].y - rest[54].y);
+    assert!(
+        right > 0.1 && right > 5.0 * left.abs(),
+        "R12: right corner {right} cm, left {left} cm"
+    );
+
+    // A new ring: a sphincter entry round the eye whose contraction moves the skin it circles.
+    let n0 = h.state().project().layout.muscles.len();
+    h.get_by_label("New ring").click();
+    h.run_steps(2);
+    settle(&mut h);
+    let layout = &h.state().project().layout;
+    assert_eq!(layout.muscles.len(), n0 + 1);
+    assert_eq!(layout.muscles[n0].kind, face::rig::layout::LayoutKind::Sphincter);
+    let before = h.state().pose().expect("pose").skin.clone();
+    h.get_by_role_and_label(Role::Slider, "Contraction")
+        .set_value_accesskit(1.0);
+    h.run_steps(2);
+    settle(&mut h);
+    let after = &h.state().pose().expect("pose").skin;
+    let moved = before
+        .iter()
+        .zip(after)
+        .map(|(a, b)| (*b - *a).length())
+        .fold(0.0f32, f32::max);
+    assert!(moved > 0.02, "the ring pulls the skin {moved} cm");
+}
