@@ -78,6 +78,10 @@ pub struct EditorApp {
     timeline_t: f64,
     playing: bool,
     timeline_editor: TimelineEditor,
+    /// The window was asked to close with unsaved edits: asking what to do.
+    confirm_close: bool,
+    /// Close without asking (the user chose to).
+    allow_close: bool,
     /// Which side the AU sliders pose.
     slider_side: PoseSide,
     /// The insertion brush, while painting.
@@ -316,6 +320,8 @@ impl EditorApp {
             timeline_t: 0.0,
             playing: false,
             timeline_editor: TimelineEditor::default(),
+            confirm_close: false,
+            allow_close: false,
             slider_side: PoseSide::Both,
             brush: None,
             paint_preview: None,
@@ -766,6 +772,64 @@ impl EditorApp {
             self.confirm_open = Some(path.to_path_buf());
         } else {
             self.open(path);
+        }
+    }
+
+    /// Whether the editor is asking what to do with unsaved edits before the window closes.
+    pub fn asks_before_closing(&self) -> bool {
+        self.confirm_close
+    }
+
+    /// Holds a close of the window while there are unsaved edits, and asks: save (then close),
+    /// close without saving, or keep editing.
+    fn close_guard(&mut self, ctx: &egui::Context) {
+        if ctx.input(|i| i.viewport().close_requested()) && !self.allow_close && self.has_unsaved_edits() {
+            ctx.send_viewport_cmd(egui::ViewportCommand::CancelClose);
+            self.confirm_close = true;
+        }
+        if !self.confirm_close {
+            return;
+        }
+        let mut answer = None;
+        egui::Window::new("Close the editor?")
+            .collapsible(false)
+            .show(ctx, |ui| {
+                ui.label("The project has unsaved changes.");
+                ui.horizontal(|ui| {
+                    if ui.button("Save and close").clicked() {
+                        answer = Some(0);
+                    }
+                    if ui.button("Close without saving").clicked() {
+                        answer = Some(1);
+                    }
+                    if ui.button("Keep editing").clicked() {
+                        answer = Some(2);
+                    }
+                });
+            });
+        match answer {
+            Some(0) => match self.path.clone() {
+                Some(p) => {
+                    self.save_to(&p);
+                    self.confirm_close = false;
+                    if !self.is_dirty() {
+                        self.allow_close = true;
+                        ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+                    }
+                }
+                None => {
+                    // Untitled: ask where, as Save as does; the window stays.
+                    self.confirm_close = false;
+                    self.prompt = Some((Prompt::SaveAs, "project.tension.json".into()));
+                }
+            },
+            Some(1) => {
+                self.confirm_close = false;
+                self.allow_close = true;
+                ctx.send_viewport_cmd(egui::ViewportCommand::Close);
+            }
+            Some(2) => self.confirm_close = false,
+            _ => {}
         }
     }
 
@@ -1869,6 +1933,7 @@ impl eframe::App for EditorApp {
         self.poll_export();
         self.export_window(&ctx);
         self.head_window(&ctx);
+        self.close_guard(&ctx);
         self.autosave_tick(&ctx);
         if self.busy() {
             ctx.request_repaint();

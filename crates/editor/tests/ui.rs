@@ -973,3 +973,30 @@ fn sliders_pose_one_side_and_a_new_ring_tightens_the_skin_it_circles() {
         .fold(0.0f32, f32::max);
     assert!(moved > 0.02, "the ring pulls the skin {moved} cm");
 }
+
+#[test]
+fn closing_the_window_with_unsaved_edits_asks_first() {
+    if !gpu_available() {
+        return;
+    }
+    let mut h = harness(None);
+    let close = |h: &mut Harness<'static, EditorApp>| {
+        h.input_mut()
+            .viewports
+            .entry(egui::ViewportId::ROOT)
+            .or_default()
+            .events
+            .push(egui::ViewportEvent::Close);
+        h.run_steps(2);
+    };
+    // Nothing edited: no question.
+    close(&mut h);
+    assert!(!h.state().asks_before_closing());
+    type_notation(&mut h, "4E");
+    close(&mut h);
+    assert!(h.state().asks_before_closing(), "an edit is unsaved: it asks");
+    h.get_by_label("Keep editing").click();
+    h.run_steps(2);
+    assert!(!h.state().asks_before_closing());
+    assert_eq!(h.state().project().pose.len(), 1, "and the edit is still there");
+}
