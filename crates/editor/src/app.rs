@@ -1455,7 +1455,12 @@ impl EditorApp {
             .max_height(ui.available_height() * 0.45)
             .show(ui, |ui| {
                 for (i, e) in self.project.layout.muscles.iter().enumerate() {
-                    let side = if e.midline { "midline" } else { "R+L" };
+                    let side = match (e.midline, e.side) {
+                        (true, _) => "midline",
+                        (false, None) => "R+L",
+                        (false, Some(face::rig::EntrySide::Right)) => "R",
+                        (false, Some(face::rig::EntrySide::Left)) => "L",
+                    };
                     let text = format!("{i:2} {} ({side})", e.muscle.name());
                     if ui.selectable_label(self.selected_muscle == Some(i), text).clicked() {
                         select = Some(i);
@@ -1514,6 +1519,26 @@ impl EditorApp {
                     }
                 }
             });
+        if !e.midline {
+            let name = |s: Option<face::rig::EntrySide>| match s {
+                None => "both sides",
+                Some(face::rig::EntrySide::Right) => "right side only",
+                Some(face::rig::EntrySide::Left) => "left side only",
+            };
+            egui::ComboBox::from_label("Sides")
+                .selected_text(name(e.side))
+                .show_ui(ui, |ui| {
+                    for side in [
+                        None,
+                        Some(face::rig::EntrySide::Right),
+                        Some(face::rig::EntrySide::Left),
+                    ] {
+                        if ui.selectable_value(&mut e.side, side, name(side)).changed() {
+                            commit = true;
+                        }
+                    }
+                });
+        }
         let mut drag =
             |ui: &mut egui::Ui, label: &str, v: &mut f32, range: std::ops::RangeInclusive<f32>, speed: f64| {
                 ui.horizontal(|ui| {
@@ -1837,6 +1862,7 @@ fn new_entry() -> MuscleEntry {
         head_radius_cm: 0.45,
         max_force: 0.5,
         midline: false,
+        side: None,
         note: Some("added in the editor".into()),
         painted: None,
     }
@@ -1861,6 +1887,7 @@ fn new_ring() -> MuscleEntry {
         head_radius_cm: 0.4,
         max_force: 0.4,
         midline: false,
+        side: None,
         note: Some("added in the editor".into()),
         painted: None,
     }

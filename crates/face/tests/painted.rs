@@ -102,3 +102,40 @@ fn a_painted_insertion_pulls_the_painted_skin_on_both_sides() {
     let err = MuscleLayout::from_json_str(&text, "painted.json").expect_err("a weight past 1");
     assert!(err.to_string().contains("painted.weights[1]"), "{err}");
 }
+
+#[test]
+fn an_entry_on_one_side_acts_on_that_side_only() {
+    let head = face::generate_head(&HeadParams::default(), RESOLUTION).expect("head");
+    let mut layout = MuscleLayout::default_layout().expect("layout");
+    for e in layout
+        .muscles
+        .iter_mut()
+        .filter(|e| e.muscle == Muscle::ZygomaticusMajor)
+    {
+        e.side = Some(face::rig::EntrySide::Right);
+    }
+    let face = Face::new(
+        RigInput::generated(&head),
+        &layout,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )
+    .expect("rig");
+    let rest = face.landmark_positions();
+    let mut f = face.clone();
+    let mut m = MuscleStatus::new();
+    for side in Side::BOTH {
+        m.set(Muscle::ZygomaticusMajor, side, 1.0);
+    }
+    f.apply_status(&m, &RigidStatus::default(), |_, _| {}).expect("pose");
+    let lm = f.landmark_positions();
+    let (right, left) = ((lm[48] - rest[48]).length(), (lm[54] - rest[54]).length());
+    assert!(right > 0.2, "the right corner is pulled {right} cm");
+    assert!(left < 0.25 * right, "the left one, with no zygomaticus, {left} cm");
+    // A midline muscle cannot be given a side.
+    let mut bad = MuscleLayout::default_layout().expect("layout");
+    let p = bad.muscles.iter().position(|e| e.midline).expect("a midline entry");
+    bad.muscles[p].side = Some(face::rig::EntrySide::Left);
+    let err = MuscleLayout::from_json_str(&bad.to_json_string(), "side.json").expect_err("refused");
+    assert!(err.to_string().contains("no side"), "{err}");
+}

@@ -612,10 +612,10 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     let mut groups: BTreeMap<(Muscle, Side), Group> = BTreeMap::new();
     let mut fibers_out = Vec::new();
     for entry in &layout.muscles {
-        let sides: &[Side] = if entry.midline {
-            &[Side::Right]
-        } else {
-            &[Side::Right, Side::Left]
+        let sides: &[Side] = match (entry.midline, entry.side) {
+            (true, _) | (false, Some(super::layout::EntrySide::Right)) => &[Side::Right],
+            (false, Some(super::layout::EntrySide::Left)) => &[Side::Left],
+            (false, None) => &[Side::Right, Side::Left],
         };
         for &side in sides {
             let mirror = side == Side::Left;

@@ -73,6 +73,10 @@ pub struct MuscleEntry {
     /// An unpaired muscle on the midline (not mirrored).
     #[serde(default)]
     pub midline: bool,
+    /// A paired muscle's entry on one side only (the subject's `"right"`, as written, or its
+    /// mirror image on the `"left"`); absent: both sides.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub side: Option<EntrySide>,
     /// Free text.
     #[serde(default)]
     pub note: Option<String>,
@@ -82,6 +86,16 @@ pub struct MuscleEntry {
     /// insertion are used.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub painted: Option<PaintedInsertion>,
+}
+
+/// The one side a paired muscle's entry acts on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EntrySide {
+    /// The subject's right (the entry as written).
+    Right,
+    /// The subject's left (the entry mirrored).
+    Left,
 }
 
 /// Skin points of one mesh with weights: where a linear muscle inserts, painted.
@@ -378,6 +392,9 @@ impl MuscleLayout {
             }
             if !(m.spread_cm.is_finite() && (0.0..=MAX_CM).contains(&m.spread_cm)) {
                 return Err(bad(&format!("spread_cm must be in [0, {MAX_CM}]")));
+            }
+            if m.midline && m.side.is_some() {
+                return Err(bad("a midline muscle has no side"));
             }
             if m.midline != m.muscle.is_midline() {
                 return Err(bad(if m.muscle.is_midline() {

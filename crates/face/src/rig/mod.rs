@@ -11,7 +11,7 @@ pub mod layout;
 
 pub use build::{RigConfig, RigMap, build_net};
 pub use drive::{Face, FaceFrame, StatusSteps};
-pub use layout::{LayoutError, MuscleLayout, PaintedInsertion};
+pub use layout::{EntrySide, LayoutError, MuscleLayout, PaintedInsertion};
 
 use crate::{EyeLids, GeneratedHead, JawHinge, Landmarks68, Mesh};
 use glam::Vec3;
