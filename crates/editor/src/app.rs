@@ -845,12 +845,7 @@ impl EditorApp {
         let write = |name: &str, text: String| -> Result<PathBuf, String> {
             std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
             let path = dir.join(name);
-            let tmp = dir.join(format!(".{name}.editor-tmp"));
-            std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-            std::fs::rename(&tmp, &path).map_err(|e| {
-                let _ = std::fs::remove_file(&tmp);
-                format!("{}: {e}", path.display())
-            })?;
+            animate::pipeline::write_atomic(&path, text.as_bytes()).map_err(|e| e.to_string())?;
             Ok(path)
         };
         let result = write("muscles.json", self.project.layout.to_json_string())

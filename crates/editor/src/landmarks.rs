@@ -166,19 +166,14 @@ impl LandmarkPlacer {
         self.drawn = None;
     }
 
-    /// Writes the 68 as `{"landmarks68": [...]}` at `path` (atomically: a temporary file renamed
-    /// over it).
+    /// Writes the 68 as `{"landmarks68": [...]}` at `path` (atomically, as `animate` writes its
+    /// outputs).
     pub fn save(&self, path: &Path) -> Result<(), String> {
         if !self.is_complete() {
             return Err(format!("{} of 68 landmarks placed", self.placed.len()));
         }
         let text = format!("{{\"landmarks68\": {:?}}}\n", &self.placed[..68]);
-        let tmp = path.with_extension("json.editor-tmp");
-        std::fs::write(&tmp, text).map_err(|e| format!("{}: {e}", tmp.display()))?;
-        std::fs::rename(&tmp, path).map_err(|e| {
-            let _ = std::fs::remove_file(&tmp);
-            format!("{}: {e}", path.display())
-        })
+        animate::pipeline::write_atomic(path, text.as_bytes()).map_err(|e| e.to_string())
     }
 
     /// Shows the mesh with the landmarks placed so far in the space left in `ui`; a click places

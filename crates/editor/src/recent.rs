@@ -69,13 +69,8 @@ impl RecentFiles {
         self.paths.insert(0, path);
         self.paths.truncate(RECENT_MAX);
         std::fs::create_dir_all(&self.dir)?;
-        let file = self.dir.join("recent.json");
-        let tmp = self.dir.join(format!(".recent.json.{}.tmp", std::process::id()));
         let text = serde_json::to_string_pretty(&self.paths).map_err(std::io::Error::other)?;
-        std::fs::write(&tmp, text)?;
-        std::fs::rename(&tmp, &file).inspect_err(|_| {
-            let _ = std::fs::remove_file(&tmp);
-        })
+        animate::pipeline::write_atomic(&self.dir.join("recent.json"), text.as_bytes()).map_err(std::io::Error::other)
     }
 }
 

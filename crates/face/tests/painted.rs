@@ -8,15 +8,31 @@ use glam::Vec3;
 
 const RESOLUTION: usize = 2_000;
 
-fn smile_moves(face: &Face, points: &[usize]) -> Vec<f32> {
-    let rest = face.skin_positions();
+/// The generated head rigged with `layout`.
+fn rig(head: &face::GeneratedHead, layout: &MuscleLayout) -> Face {
+    Face::new(
+        RigInput::generated(head),
+        layout,
+        &RigConfig::default(),
+        Face::default_solver_config(),
+    )
+    .expect("rig")
+}
+
+/// A copy of `face` with the zygomaticus major fully contracted on both sides.
+fn smiling(face: &Face) -> Face {
     let mut f = face.clone();
     let mut m = MuscleStatus::new();
     for side in Side::BOTH {
         m.set(Muscle::ZygomaticusMajor, side, 1.0);
     }
     f.apply_status(&m, &RigidStatus::default(), |_, _| {}).expect("pose");
-    let posed = f.skin_positions();
+    f
+}
+
+fn smile_moves(face: &Face, points: &[usize]) -> Vec<f32> {
+    let rest = face.skin_positions();
+    let posed = smiling(face).skin_positions();
     points.iter().map(|&i| (posed[i] - rest[i]).length()).collect()
 }
 
@@ -44,13 +60,7 @@ fn a_painted_insertion_pulls_the_painted_skin_on_both_sides() {
     let c_left = nearest(Vec3::new(2.0 * mid_x - pos[c].x, pos[c].y, pos[c].z));
 
     let mut layout = MuscleLayout::default_layout().expect("layout");
-    let plain = Face::new(
-        RigInput::generated(&head),
-        &layout,
-        &RigConfig::default(),
-        Face::default_solver_config(),
-    )
-    .expect("rig");
+    let plain = rig(&head, &layout);
     let zyg = layout
         .muscles
         .iter()
@@ -60,13 +70,7 @@ fn a_painted_insertion_pulls_the_painted_skin_on_both_sides() {
         vertex_count: pos.len(),
         weights: patch.clone(),
     });
-    let painted = Face::new(
-        RigInput::generated(&head),
-        &layout,
-        &RigConfig::default(),
-        Face::default_solver_config(),
-    )
-    .expect("rig with a painted insertion");
+    let painted = rig(&head, &layout);
     let before = smile_moves(&plain, &[c, c_left]);
     let after = smile_moves(&painted, &[c, c_left]);
     assert!(
@@ -84,13 +88,7 @@ fn a_painted_insertion_pulls_the_painted_skin_on_both_sides() {
 
     // On a mesh of another vertex count the painting does not apply: the anatomical heads do.
     let other = face::generate_head(&HeadParams::default(), RESOLUTION * 2).expect("head");
-    let f = Face::new(
-        RigInput::generated(&other),
-        &layout,
-        &RigConfig::default(),
-        Face::default_solver_config(),
-    )
-    .expect("rig");
+    let f = rig(&other, &layout);
     assert!(f.vertex_count() != pos.len());
 
     // A bad weight is refused with its place.
@@ -114,21 +112,9 @@ fn an_entry_on_one_side_acts_on_that_side_only() {
     {
         e.side = Some(face::rig::EntrySide::Right);
     }
-    let face = Face::new(
-        RigInput::generated(&head),
-        &layout,
-        &RigConfig::default(),
-        Face::default_solver_config(),
-    )
-    .expect("rig");
+    let face = rig(&head, &layout);
     let rest = face.landmark_positions();
-    let mut f = face.clone();
-    let mut m = MuscleStatus::new();
-    for side in Side::BOTH {
-        m.set(Muscle::ZygomaticusMajor, side, 1.0);
-    }
-    f.apply_status(&m, &RigidStatus::default(), |_, _| {}).expect("pose");
-    let lm = f.landmark_positions();
+    let lm = smiling(&face).landmark_positions();
     let (right, left) = ((lm[48] - rest[48]).length(), (lm[54] - rest[54]).length());
     assert!(right > 0.2, "the right corner is pulled {right} cm");
     assert!(left < 0.25 * right, "the left one, with no zygomaticus, {left} cm");
