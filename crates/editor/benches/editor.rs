@@ -7,6 +7,13 @@
 //!   is visible then, the rest follow).
 //! - `muscle_change_visible`: a muscle property edit (the zygomaticus's force) re-rigs the head
 //!   and poses it again: from the request to the first frame.
+//! - `window_frame_orbiting/*`: the whole window at 1280 x 800, panels and all, while the mouse
+//!   orbits the view (so every frame draws the face again): `ui` is one egui frame of the app (its
+//!   layout and widgets, and the face's draw sent to the device), `ui_and_paint` adds painting the
+//!   window as eframe does (egui's shapes tessellated and drawn, with the face's texture, into a
+//!   window-sized texture by the app's own egui renderer) and waits until the device has finished
+//!   both draws; only presenting on a screen is left out. `window_frame_still` is the same frame
+//!   when nothing moves (the face is not drawn again).
 //! - `viewport_*`: one viewport frame drawn into its texture and finished on the device, on
 //!   whatever adapter wgpu finds (lavapipe here): at the window's whole 1280 x 800 and at the
 //!   viewport's own size in such a window, multisampled (as the editor draws it) and not.
@@ -114,6 +121,8 @@ fn bench(c: &mut Criterion) {
         })
     });
 
+    window_frames(&mut g);
+
     let mut face = source.rig(&layout, &table).expect("rig");
     face.pose("12D").expect("pose");
     let pose = FacePose::capture(&face);
@@ -147,6 +156,189 @@ fn bench(c: &mut Criterion) {
         }
     }
     g.finish();
+}
+
+/// The whole editor window, orbiting: see the module's notes.
+fn window_frames(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>) {
+    use egui_kittest::Harness;
+    use egui_kittest::kittest::Queryable;
+    if tension_render::Renderer::new(RenderConfig {
+        width: 8,
+        height: 8,
+        msaa: false,
+    })
+    .is_err()
+    {
+        println!("window_frame_orbiting skipped: no wgpu adapter");
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let options = editor::EditorOptions {
+        autosave_dir: Some(dir.path().to_path_buf()),
+        config_dir: Some(dir.path().join("config")),
+        ..editor::EditorOptions::default()
+    };
+    // egui-wgpu's own defaults, as eframe draws a window (the harness's default filters textures
+    // by hand in the shader, for reproducible snapshots, which costs several times more).
+    let mut h = Harness::builder()
+        .with_size([1280.0, 800.0])
+        .with_render_options(egui_wgpu::RendererOptions::default())
+        .wgpu()
+        .build_eframe(move |cc| editor::EditorApp::new(cc, options));
+    let t = Instant::now();
+    while h.state().busy() || h.state().pose().is_none() {
+        h.step();
+        assert!(t.elapsed() < Duration::from_secs(120), "the editor did not settle");
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    h.run_steps(3);
+    {
+        let out = h.output().clone();
+        let prims = h.ctx.tessellate(out.shapes, h.ctx.pixels_per_point());
+        let (mut v, mut i) = (0usize, 0usize);
+        for p in &prims {
+            if let egui::epaint::Primitive::Mesh(m) = &p.primitive {
+                v += m.vertices.len();
+                i += m.indices.len();
+            }
+        }
+        println!("window: {} primitives, {v} vertices, {} triangles", prims.len(), i / 3);
+    }
+    // Press in the viewport's middle; each frame then moves the pointer a few pixels, back and
+    // forth, as a slow orbit does.
+    let view = h.get_by_label("Viewport").rect();
+    let centre = view.center();
+    let press = |h: &mut Harness<'_, editor::EditorApp>, pressed: bool, at: egui::Pos2| {
+        h.input_mut().events.push(egui::Event::PointerButton {
+            pos: at,
+            button: egui::PointerButton::Primary,
+            pressed,
+            modifiers: egui::Modifiers::NONE,
+        })
+    };
+    h.input_mut().events.push(egui::Event::PointerMoved(centre));
+    press(&mut h, true, centre);
+    h.step();
+    let mut k = 0u64;
+    let mut orbit = |h: &mut Harness<'_, editor::EditorApp>| {
+        k += 1;
+        let dx = if (k / 8).is_multiple_of(2) { 4.0 } else { -4.0 };
+        let at = centre + egui::vec2(dx * (k % 8) as f32, 0.0);
+        h.input_mut().events.push(egui::Event::PointerMoved(at));
+    };
+    for _ in 0..4 {
+        orbit(&mut h);
+        h.step();
+    }
+    let drawn = h.state().viewport_frames_drawn();
+    orbit(&mut h);
+    h.step();
+    assert!(
+        h.state().viewport_frames_drawn() > drawn,
+        "the orbiting drag draws the face again every frame"
+    );
+    g.bench_function("window_frame_orbiting/ui", |b| {
+        b.iter(|| {
+            orbit(&mut h);
+            h.step();
+        })
+    });
+    let state = h
+        .state()
+        .render_state()
+        .cloned()
+        .expect("the harness gives the app a wgpu device");
+    let mut painter = WindowPainter::new(&state, 1280, 800);
+    g.bench_function("window_frame_orbiting/ui_and_paint", |b| {
+        b.iter(|| {
+            orbit(&mut h);
+            h.step();
+            painter.paint(&h.ctx, h.output());
+        })
+    });
+    press(&mut h, false, centre);
+    h.step();
+    h.step();
+    // Still: the face is not drawn again, only the window painted (and read back).
+    g.bench_function("window_frame_still/ui_and_paint", |b| {
+        b.iter(|| {
+            h.step();
+            painter.paint(&h.ctx, h.output());
+        })
+    });
+}
+
+/// Paints egui's output into a window-sized texture with the app's own egui renderer and waits
+/// for the device: what eframe does each frame, but for presenting it on a screen.
+struct WindowPainter {
+    state: egui_wgpu::RenderState,
+    view: wgpu::TextureView,
+    size: [u32; 2],
+}
+
+impl WindowPainter {
+    fn new(state: &egui_wgpu::RenderState, width: u32, height: u32) -> WindowPainter {
+        let texture = state.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("window"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: state.target_format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        WindowPainter {
+            state: state.clone(),
+            view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
+            size: [width, height],
+        }
+    }
+
+    fn paint(&mut self, ctx: &egui::Context, output: &egui::FullOutput) {
+        let ppp = ctx.pixels_per_point();
+        let jobs = ctx.tessellate(output.shapes.clone(), ppp);
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: self.size,
+            pixels_per_point: ppp,
+        };
+        let device = &self.state.device;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("window") });
+        let mut renderer = self.state.renderer.write();
+        let user = renderer.update_buffers(device, &self.state.queue, &mut encoder, &jobs, &screen);
+        {
+            let mut pass = encoder
+                .begin_render_pass(&wgpu::RenderPassDescriptor {
+                    label: Some("window"),
+                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                        view: &self.view,
+                        resolve_target: None,
+                        ops: wgpu::Operations {
+                            // eframe clears to the app's clear colour: the panels' (see the app).
+                            load: wgpu::LoadOp::Clear(wgpu::Color {
+                                r: 0.106,
+                                g: 0.106,
+                                b: 0.106,
+                                a: 1.0,
+                            }),
+                            store: wgpu::StoreOp::Store,
+                        },
+                        depth_slice: None,
+                    })],
+                    ..Default::default()
+                })
+                .forget_lifetime();
+            renderer.render(&mut pass, &jobs, &screen);
+        }
+        self.state
+            .queue
+            .submit(user.into_iter().chain(std::iter::once(encoder.finish())));
+        device.poll(wgpu::PollType::wait_indefinitely()).expect("device");
+    }
 }
 
 criterion_group!(benches, bench);

@@ -36,6 +36,10 @@ pub struct EditorOptions {
     pub playhead: Option<f64>,
     /// Where the recent projects are listed (default [`crate::recent::default_config_dir`]).
     pub config_dir: Option<PathBuf>,
+    /// Fill the panels with their colour instead of leaving them to the window's clear colour:
+    /// for a painter that does not clear to [`eframe::App::clear_color`] (egui_kittest's clears
+    /// to transparent). It costs a software rasterizer about 35 ms a frame at 1280 x 800.
+    pub fill_panels: bool,
 }
 
 /// Default vertex count of the default head in the editor (posed live on the CPU).
@@ -71,6 +75,11 @@ pub struct EditorApp {
     notation: String,
     notation_error: Option<String>,
     selected_muscle: Option<usize>,
+    /// See [`EditorOptions::fill_panels`].
+    fill_panels: bool,
+    /// The selected entry's name as being typed (entry index, text); it lands on Enter or when
+    /// the box loses focus.
+    name_edit: Option<(usize, String)>,
     selected_au: Option<ActionUnit>,
     contraction: f32,
     message: Option<String>,
@@ -243,6 +252,7 @@ impl EditorApp {
             app.message = message;
         }
         app.screenshot = options.screenshot.clone();
+        app.fill_panels = options.fill_panels;
         app.recent = RecentFiles::load(
             &options
                 .config_dir
@@ -313,6 +323,7 @@ impl EditorApp {
             notation,
             notation_error: None,
             selected_muscle: None,
+            name_edit: None,
             selected_au: None,
             contraction: 0.0,
             message,
@@ -338,6 +349,7 @@ impl EditorApp {
             confirm_discard: None,
             screenshot: None,
             idle_frames: 0,
+            fill_panels: false,
             autosaved: None,
             autosaved_at: 0.0,
             autosave_dir,
@@ -351,6 +363,16 @@ impl EditorApp {
         }
         app.request_pose(4);
         app
+    }
+
+    /// The wgpu device, queue and egui renderer the app draws with (eframe's), if any.
+    pub fn render_state(&self) -> Option<&egui_wgpu::RenderState> {
+        self.render_state.as_ref()
+    }
+
+    /// How many frames the viewport has drawn of the face (it draws only when something changed).
+    pub fn viewport_frames_drawn(&self) -> u64 {
+        self.viewport.as_ref().map_or(0, |v| v.frames_drawn)
     }
 
     /// The project as edited.
@@ -464,10 +486,12 @@ impl EditorApp {
     }
 
     fn after_change(&mut self, before: &Project, increments: u32) {
+        // A name box shows the project's name again (after an undo, say).
+        self.name_edit = None;
         if self.project.table != before.table {
             self.table = self.project.table().unwrap_or_default();
         }
-        if self.project.layout != before.layout {
+        if !same_physics(&self.project.layout, &before.layout) {
             self.request_rig();
         } else {
             self.request_pose(increments);
@@ -1456,13 +1480,17 @@ impl EditorApp {
                         (false, Some(face::rig::EntrySide::Right)) => "R",
                         (false, Some(face::rig::EntrySide::Left)) => "L",
                     };
-                    let text = format!("{i:2} {} ({side})", e.muscle.name());
+                    let text = match &e.name {
+                        Some(n) => format!("{i:2} {n} ({}, {side})", e.muscle.name()),
+                        None => format!("{i:2} {} ({side})", e.muscle.name()),
+                    };
                     if ui.selectable_label(self.selected_muscle == Some(i), text).clicked() {
                         select = Some(i);
                     }
                 }
             });
         if let Some(i) = select {
+            self.land_name();
             self.selected_muscle = Some(i);
             self.contraction = 0.0;
             self.paint_preview = None;
@@ -1514,6 +1542,7 @@ impl EditorApp {
                     }
                 }
             });
+        self.name_box(ui, i, &mut e, &mut commit);
         if !e.midline {
             let name = |s: Option<face::rig::EntrySide>| match s {
                 None => "both sides",
@@ -1623,6 +1652,47 @@ impl EditorApp {
                 .labelled_by(l.id);
             if r.changed() {
                 self.request_pose(1);
+            }
+        });
+    }
+
+    /// Lands a name still being typed when the selection moves on.
+    fn land_name(&mut self) {
+        if let Some((k, text)) = self.name_edit.take()
+            && let Some(e) = self.project.layout.muscles.get(k)
+        {
+            let name = typed_name(&text);
+            if name != e.name {
+                self.edit(|p| p.layout.muscles[k].name = name);
+            }
+        }
+    }
+
+    /// The selected entry's name: typed into a box, landing (one undoable edit) on Enter or when
+    /// the box loses focus; emptied, the entry goes by its muscle's name again.
+    fn name_box(&mut self, ui: &mut egui::Ui, i: usize, e: &mut MuscleEntry, commit: &mut bool) {
+        if self.name_edit.as_ref().is_none_or(|(k, _)| *k != i) {
+            self.name_edit = Some((i, e.name.clone().unwrap_or_default()));
+        }
+        let Some((_, text)) = self.name_edit.as_mut() else {
+            return;
+        };
+        ui.horizontal(|ui| {
+            let l = ui.label("Name");
+            let r = ui
+                .add(
+                    egui::TextEdit::singleline(text)
+                        .hint_text(e.muscle.name())
+                        .char_limit(face::rig::layout::MAX_NAME)
+                        .desired_width(180.0),
+                )
+                .labelled_by(l.id);
+            if r.lost_focus() {
+                let name = typed_name(text);
+                if name != e.name {
+                    e.name = name;
+                    *commit = true;
+                }
             }
         });
     }
@@ -1835,10 +1905,33 @@ fn set_pose_value(p: &mut Project, au: ActionUnit, side: PoseSide, v: f32) {
     }
 }
 
+/// A typed entry name as the layout keeps it: control characters dropped, trimmed, none if
+/// blank.
+fn typed_name(text: &str) -> Option<String> {
+    let kept: String = text.chars().filter(|c| !c.is_control()).collect();
+    let kept = kept.trim();
+    (!kept.is_empty()).then(|| kept.to_string())
+}
+
+/// Whether two layouts pull the same way: equal but for the entries' names and notes (which
+/// need no new rig).
+fn same_physics(a: &face::rig::MuscleLayout, b: &face::rig::MuscleLayout) -> bool {
+    let bare = |l: &face::rig::MuscleLayout| {
+        let mut l = l.clone();
+        for e in &mut l.muscles {
+            e.name = None;
+            e.note = None;
+        }
+        l
+    };
+    a.muscles.len() == b.muscles.len() && bare(a) == bare(b)
+}
+
 /// A new linear muscle on the right cheek (mirrored): from below the eye to the mouth corner.
 fn new_entry() -> MuscleEntry {
     MuscleEntry {
         muscle: Muscle::ZygomaticusMinor,
+        name: None,
         kind: LayoutKind::Linear,
         origin: Some(Anchor {
             at: vec![41],
@@ -1867,6 +1960,7 @@ fn new_entry() -> MuscleEntry {
 fn new_ring() -> MuscleEntry {
     MuscleEntry {
         muscle: Muscle::OrbicularisOculiPalpebral,
+        name: None,
         kind: LayoutKind::Sphincter,
         origin: None,
         insertion: None,
@@ -1889,19 +1983,39 @@ fn new_ring() -> MuscleEntry {
 }
 
 impl eframe::App for EditorApp {
+    /// The panels' colour: the panels themselves are left unfilled (see `ui`).
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         self.poll();
         self.shortcuts(&ctx);
-        egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
+        // The panels are not filled: the window is cleared to their colour (`clear_color`)
+        // instead, which costs a software rasterizer (lavapipe) nothing, where filling them
+        // shaded a million pixels a frame, more than half of painting the window.
+        let (mut side, mut central) = (
+            egui::Frame::side_top_panel(ui.style()),
+            egui::Frame::central_panel(ui.style()),
+        );
+        if !self.fill_panels {
+            side = side.fill(egui::Color32::TRANSPARENT);
+            central = central.fill(egui::Color32::TRANSPARENT);
+        }
+        egui::Panel::top("menu").frame(side).show(ui, |ui| self.menu(ui));
         egui::Panel::left("muscles")
+            .frame(side)
             .default_size(260.0)
             .show(ui, |ui| self.muscles_panel(ui));
         egui::Panel::right("aus")
+            .frame(side)
             .default_size(280.0)
             .show(ui, |ui| self.aus_panel(ui));
-        egui::Panel::bottom("timeline").show(ui, |ui| self.timeline_panel(ui));
-        egui::CentralPanel::default().show(ui, |ui| {
+        egui::Panel::bottom("timeline")
+            .frame(side)
+            .show(ui, |ui| self.timeline_panel(ui));
+        egui::CentralPanel::default().frame(central).show(ui, |ui| {
             if self.placer.is_some() {
                 self.placer_panel(ui);
                 return;
@@ -1977,6 +2091,8 @@ impl EditorApp {
         }
         self.idle_frames += 1;
         if self.idle_frames == 3 {
+            // A screenshot run closes without asking about unsaved edits (an imported timeline).
+            self.allow_close = true;
             let c = ctx.clone();
             ctx.request_screenshot(move |image| {
                 let [w, h] = image.size;

@@ -241,10 +241,15 @@ impl TimelineEditor {
                 actions.push(TimelineAction::Play(false));
                 actions.push(TimelineAction::Scrub(head));
             }
+            // Events and sampled curves (an OpenFace CSV's) both fall on the AU-and-side rows.
+            let sampled = match timeline.tracks.len() {
+                0 => String::new(),
+                n => format!(" and {n} sampled curves"),
+            };
             ui.label(format!(
-                "of {duration:.2} s, {} events, {} tracks",
+                "of {duration:.2} s, {} events{sampled} on {} tracks",
                 timeline.events.len(),
-                timeline.tracks.len()
+                tracks(timeline).len()
             ));
         });
         ui.horizontal(|ui| {

@@ -41,6 +41,8 @@ fn harness_in(project: Option<std::path::PathBuf>, autosave_dir: &std::path::Pat
         screenshot: None,
         autosave_dir: Some(autosave_dir.to_path_buf()),
         config_dir: Some(autosave_dir.join("config")),
+        // The harness clears to transparent, not to the app's clear colour.
+        fill_panels: true,
         ..EditorOptions::default()
     };
     let mut h = Harness::builder()
@@ -999,4 +1001,70 @@ fn closing_the_window_with_unsaved_edits_asks_first() {
     h.run_steps(2);
     assert!(!h.state().asks_before_closing());
     assert_eq!(h.state().project().pose.len(), 1, "and the edit is still there");
+}
+
+#[test]
+fn a_muscle_is_renamed_in_its_name_box_and_keeps_the_name_through_undo_save_and_reopen() {
+    if !gpu_available() {
+        return;
+    }
+    let dir = tempfile::tempdir().expect("temp dir");
+    let path = dir.path().join("named.tension.json");
+    let mut h = harness(None);
+    let layout = h.state().project().layout.clone();
+    let i = layout
+        .muscles
+        .iter()
+        .position(|e| e.muscle == facs::Muscle::ZygomaticusMajor)
+        .expect("a zygomaticus");
+    h.get_by_label(&format!("{i:2} zygomaticus_major (R+L)"))
+        .click_accesskit();
+    h.run_steps(2);
+    type_name(&mut h, "smile puller");
+    let entry = &h.state().project().layout.muscles[i];
+    assert_eq!(entry.name.as_deref(), Some("smile puller"), "Enter lands the name");
+    assert_eq!(
+        entry.muscle,
+        facs::Muscle::ZygomaticusMajor,
+        "the muscle it drives is kept"
+    );
+    assert!(!h.state().busy(), "a name alone asks for no new rig");
+    // The list shows the name with the muscle it is.
+    let shown = format!("{i:2} smile puller (zygomaticus_major, R+L)");
+    assert!(h.query_by_label(&shown).is_some(), "the list shows {shown:?}");
+
+    // Undo takes it back to the muscle's name, redo brings it again.
+    h.key_press_modifiers(egui::Modifiers::COMMAND, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(h.state().project().layout.muscles[i].name, None, "undo");
+    h.key_press_modifiers(egui::Modifiers::COMMAND | egui::Modifiers::SHIFT, egui::Key::Z);
+    h.run_steps(2);
+    assert_eq!(
+        h.state().project().layout.muscles[i].name.as_deref(),
+        Some("smile puller"),
+        "redo"
+    );
+
+    h.state_mut().save_to(&path);
+    assert!(!h.state().is_dirty(), "saved: {:?}", h.state().message());
+    drop(h);
+    let h2 = harness(Some(path.clone()));
+    assert_eq!(
+        h2.state().project().layout.muscles[i].name.as_deref(),
+        Some("smile puller"),
+        "the reopened project has the name"
+    );
+    // The saved layout is what animate reads: the name is part of it, and it loads.
+    let text = std::fs::read_to_string(&path).expect("read");
+    assert!(text.contains("\"name\": \"smile puller\""), "saved as a layout field");
+}
+
+/// Types `text` over the selected entry's name and presses Enter.
+fn type_name(h: &mut Harness<'static, EditorApp>, text: &str) {
+    let field = h.get_by_role_and_label(Role::TextInput, "Name");
+    field.focus();
+    field.type_text(text);
+    h.run_steps(2);
+    h.key_press(egui::Key::Enter);
+    h.run_steps(3);
 }

@@ -1,6 +1,7 @@
 //! The real window under Xvfb: `editor --screenshot` opens it on a virtual X display, draws the
 //! default head through eframe's wgpu renderer (lavapipe in CI), saves the window and closes; the
-//! picture must hold a drawn face, not a blank or an error frame.
+//! picture must hold a drawn face, not a blank or an error frame. It opens with a timeline
+//! imported (unsaved edits, which a screenshot run closes over without asking).
 
 mod common;
 
@@ -25,10 +26,15 @@ fn the_window_under_xvfb_shows_the_face() {
     }
     let dir = tempfile::tempdir().expect("temp dir");
     let shot = dir.path().join("window.png");
-    let out = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 1280x800x24"])
+    let timeline =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/facs/smile_then_cheek.timeline.json");
+    // A window that does not close is a failure, not a hang.
+    let out = Command::new("timeout")
+        .args(["300", "xvfb-run", "-a", "-s", "-screen 0 1280x800x24"])
         .arg(env!("CARGO_BIN_EXE_editor"))
-        .args(["--resolution", "2000", "--screenshot"])
+        .args(["--resolution", "2000", "--playhead", "1.2", "--timeline"])
+        .arg(&timeline)
+        .arg("--screenshot")
         .arg(&shot)
         // X11 only: no Wayland compositor on a virtual display.
         .env_remove("WAYLAND_DISPLAY")
@@ -55,5 +61,16 @@ fn the_window_under_xvfb_shows_the_face() {
     assert!(
         skin * 3 > total,
         "{skin} of {total} pixels of the window's middle are skin: {log}"
+    );
+    // The panels are the theme's panel colour (the window is cleared to it; the panels are not
+    // filled): dark grey, not black or an undrawn frame.
+    let left: Vec<u8> = (300..700)
+        .step_by(20)
+        .map(|y| img.get_pixel(img.width() / 50, y).0[0])
+        .collect();
+    let background = left.iter().filter(|&&v| (18..=40).contains(&v)).count();
+    assert!(
+        background * 4 >= left.len() * 3,
+        "the left panel's background (beside its few widgets) is the panel colour: {left:?}"
     );
 }

@@ -69,6 +69,20 @@ fn bad_layouts_are_typed_errors_that_say_where() {
         }
         other => panic!("expected an invalid arc, got {other:?}"),
     }
+    // An entry's name is kept through a save, and a blank or multi-line one is refused there.
+    let mut l = MuscleLayout::default_layout().expect("layout");
+    l.muscles[zyg].name = Some("upper smile fibres".into());
+    let named = MuscleLayout::from_json_str(&l.to_json_string(), "named.json").expect("a named entry");
+    assert_eq!(named.muscles[zyg].name.as_deref(), Some("upper smile fibres"));
+    for bad in ["  ", "two\nlines"] {
+        l.muscles[zyg].name = Some(bad.into());
+        match MuscleLayout::from_json_str(&l.to_json_string(), "name.json") {
+            Err(LayoutError::Invalid { entry, why, .. }) => {
+                assert!(entry == zyg && why.contains("name"), "{entry}: {why}")
+            }
+            other => panic!("expected an invalid name for {bad:?}, got {other:?}"),
+        }
+    }
     // Negative force, wrong format tag, missing file.
     let neg = good.replacen("\"max_force\": 1.6", "\"max_force\": -1.0", 1);
     assert!(matches!(

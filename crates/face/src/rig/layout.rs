@@ -36,8 +36,12 @@ pub enum LayoutKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct MuscleEntry {
-    /// Which muscle (the facs crate's snake_case name).
+    /// Which muscle (the facs crate's snake_case name): what the AU table drives.
     pub muscle: Muscle,
+    /// The entry's own name, shown and edited in the editor (e.g. `"upper cheek fibres"`);
+    /// absent: it goes by its muscle's name. A name does not change what the entry does.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
     /// Linear or sphincter.
     pub kind: LayoutKind,
     /// Where the fibers pull towards (linear).
@@ -108,6 +112,9 @@ pub struct PaintedInsertion {
     /// weights in (0, 1]; the mirrored entry takes the mirror images of these points.
     pub weights: Vec<(u32, f32)>,
 }
+
+/// Longest entry name, characters.
+pub const MAX_NAME: usize = 80;
 
 /// Most points one painted insertion may hold.
 pub const MAX_PAINTED: usize = 1_000_000;
@@ -392,6 +399,13 @@ impl MuscleLayout {
             }
             if !(m.spread_cm.is_finite() && (0.0..=MAX_CM).contains(&m.spread_cm)) {
                 return Err(bad(&format!("spread_cm must be in [0, {MAX_CM}]")));
+            }
+            if let Some(name) = &m.name
+                && (name.trim().is_empty() || name.chars().count() > MAX_NAME || name.chars().any(char::is_control))
+            {
+                return Err(bad(&format!(
+                    "name must be 1-{MAX_NAME} characters, not blank, without control characters"
+                )));
             }
             if m.midline && m.side.is_some() {
                 return Err(bad("a midline muscle has no side"));
