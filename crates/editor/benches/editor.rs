@@ -259,7 +259,8 @@ fn window_frames(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::W
     press(&mut h, false, centre);
     h.step();
     h.step();
-    // Still: the face is not drawn again, only the window painted (and read back).
+    g.bench_function("window_frame_still/ui", |b| b.iter(|| h.step()));
+    // Still: the face is not drawn again, only the window painted.
     g.bench_function("window_frame_still/ui_and_paint", |b| {
         b.iter(|| {
             h.step();

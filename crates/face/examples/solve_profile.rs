@@ -4,7 +4,8 @@
 //! `cargo run --release -p face --example solve_profile -- MESH LANDMARKS [AU,AU,...]`
 //! (default AUs: the ICT-FaceKit reference units). With `ACCURACY=1` it measures instead how far
 //! the faces' default four increments leave each change from its equilibrium (the change solved in
-//! one increment to 1e-6 of the mean arc), as a share of the largest displacement. On the ICT head:
+//! one increment to 1e-6 of the mean arc), in one increment and in four, as a share of the
+//! largest displacement, beside the solver's own estimate of it. On the ICT head:
 //! `cargo run --release -p face --example solve_profile -- ../shared/faces/ict-facekit/ict_skin_face_headneck.obj ../shared/faces/ict-facekit/landmarks.json`
 use face::Face;
 use face::rig::{MuscleLayout, RigConfig, RigInput};
@@ -68,19 +69,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 .zip(&rest)
                 .map(|(a, b)| (*a - *b).length())
                 .fold(0.0f32, f32::max);
-            let mut f = face.clone();
-            let reps = f.apply_status(&m, &r, |_, _| {})?;
-            let sweeps: u32 = reps.iter().map(|r| r.report.sweeps).sum();
-            let err = f
-                .skin_positions()
-                .iter()
-                .zip(&want)
-                .map(|(a, b)| (*a - *b).length())
-                .fold(0.0f32, f32::max);
-            println!(
-                "{aus:6} moved {moved:.3} cm, 4 increments {sweeps} sweeps, error {:.2} % of it",
-                100.0 * err / moved
-            );
+            print!("{aus:6} moved {moved:.3} cm |");
+            for increments in [1, 4] {
+                let mut f = face.clone();
+                f.set_increments(increments);
+                let reps = f.apply_status(&m, &r, |_, _| {})?;
+                let sweeps: u32 = reps.iter().map(|r| r.report.sweeps).sum();
+                let estimate = reps.last().map_or(0.0, |r| r.report.error_estimate_cm);
+                let err = f
+                    .skin_positions()
+                    .iter()
+                    .zip(&want)
+                    .map(|(a, b)| (*a - *b).length())
+                    .fold(0.0f32, f32::max);
+                print!(
+                    " {increments} increment(s): {sweeps:4} sweeps, error {:5.2} % (estimated {:5.2} %) |",
+                    100.0 * err / moved,
+                    100.0 * estimate / moved
+                );
+            }
+            println!();
         }
         return Ok(());
     }

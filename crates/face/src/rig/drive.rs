@@ -345,6 +345,7 @@ impl Face {
             sweeps: 0,
             residual: 0.0,
             largest_move_cm: 0.0,
+            error_estimate_cm: 0.0,
         }))
     }
 

@@ -103,11 +103,24 @@ pub enum ReflectionMode {
     OnePassWave,
 }
 
+/// The default [`SolverConfig::accuracy`]: 1 % of the pose's largest displacement.
+pub const DEFAULT_ACCURACY: f32 = 0.01;
+
 /// Solver settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverConfig {
-    /// Converged when the largest residual move is below `tolerance x mean arc rest length`.
+    /// A solve may stop once the largest residual move is below `tolerance x mean arc rest
+    /// length` (and [`SolverConfig::accuracy`] is met).
     pub tolerance: f32,
+    /// The position error a solve stops at, as a share of the pose's largest displacement from
+    /// rest (0 for none: the residual rule alone). The error is estimated from the residual and
+    /// the iteration's contraction rate: a mode of the plain sweep with eigenvalue `lambda` is
+    /// `1 / (1 - lambda)` times as far from equilibrium as the move it makes, so the solve goes on
+    /// until `residual / (1 - lambda) <= accuracy x largest displacement` (see
+    /// [`SolveReport::error_estimate_cm`]), with `lambda` the schedule's spectral radius. A solve
+    /// whose residual has reached the f32 floor of the positions (or stopped improving for 64
+    /// sweeps: a floor of switching constraints) stops there, reporting the estimate.
+    pub accuracy: f32,
     /// Iteration cap per solve; hitting it is reported as not converged.
     pub max_sweeps: u32,
     /// Damping of each move, in (0, 1]: `gamma = 1` moves by exactly F / K.
@@ -124,6 +137,7 @@ impl Default for SolverConfig {
     fn default() -> Self {
         Self {
             tolerance: 1.0e-4,
+            accuracy: DEFAULT_ACCURACY,
             max_sweeps: 20_000,
             gamma: 0.9,
             acceleration: Acceleration::Chebyshev {
@@ -158,6 +172,20 @@ pub struct SolveReport {
     pub residual: f32,
     /// Largest move of the last sweep, cm.
     pub largest_move_cm: f32,
+    /// The estimated largest position error at the end, cm: the last residual move over
+    /// `1 - lambda` (see [`SolverConfig::accuracy`]); infinite when the solve did not converge.
+    pub error_estimate_cm: f32,
+}
+
+impl SolveReport {
+    /// A solve that has not run a sweep yet.
+    pub const NONE: SolveReport = SolveReport {
+        converged: false,
+        sweeps: 0,
+        residual: f32::INFINITY,
+        largest_move_cm: 0.0,
+        error_estimate_cm: f32::INFINITY,
+    };
 }
 
 /// Inputs of one sweep (the state it reads).
@@ -694,12 +722,7 @@ impl Solver {
         }
         let mut schedule = Schedule::new(&self.config, self.net.mean_rest_len).with_learned_rho(self.learned_rho);
         self.prev.copy_from_slice(&self.x);
-        let mut report = SolveReport {
-            converged: false,
-            sweeps: 0,
-            residual: f32::INFINITY,
-            largest_move_cm: 0.0,
-        };
+        let mut report = SolveReport::NONE;
         for sweep in 0..max_sweeps {
             let (omega, accelerating) = schedule.plan();
             let stats = self.cpu_sweep(omega, schedule.gamma_scale(), sweep)?;
@@ -715,11 +738,30 @@ impl Solver {
             match step {
                 Step::Continue => {}
                 Step::ResetPrev => self.prev.copy_from_slice(&self.x),
-                Step::Converged => return Ok(report),
+                Step::Converged => {
+                    let (moved, extent) = self.displacement();
+                    if schedule.accept(&mut report, moved, extent) {
+                        return Ok(report);
+                    }
+                }
                 Step::Diverged(e) => return Err(e),
             }
         }
         Ok(report)
+    }
+
+    /// The largest displacement of a free point from its rest position, and the largest
+    /// coordinate of any point (the scale of the positions' f32 rounding), cm.
+    pub(crate) fn displacement(&self) -> (f32, f32) {
+        let rest = &self.net.rest_positions;
+        let (mut moved, mut extent) = (0.0f32, 0.0f32);
+        for (i, x) in self.x.iter().enumerate() {
+            extent = extent.max(x[0].abs()).max(x[1].abs()).max(x[2].abs());
+            if self.net.kinds[i].is_free() {
+                moved = moved.max((Vec3::new(x[0], x[1], x[2]) - rest[i]).length_squared());
+            }
+        }
+        (moved.sqrt(), extent)
     }
 
     /// Overwrites the free points' positions (e.g. to restore a saved frame). Checked for NaN first.

@@ -92,9 +92,28 @@ pub(crate) struct Schedule {
     plain_best: f32,
     /// Scale of every move (1 until plain sweeps stall too).
     damping: f32,
-    tol_cm: f32,
+    pub(crate) tol_cm: f32,
     mean: f32,
+    /// See [`SolverConfig::accuracy`].
+    accuracy: f32,
+    /// The residual norm at the start of the current window of plain sweeps, and how many plain
+    /// sweeps that window holds so far.
+    plain_window: (f64, u32),
+    /// The decay of the residual norm per plain sweep over the last full window: the plain
+    /// iteration's largest eigenvalue (for a solve without acceleration).
+    plain_decay: Option<f32>,
+    /// The eigenvalue the last full window of accelerated sweeps decayed as (see
+    /// [`Schedule::adapt`]): the mode the residual is made of now.
+    window_lambda: Option<f32>,
+    /// The sweep at which the residual first fell below tolerance.
+    first_claim: Option<u32>,
 }
+
+/// The f32 floor of a residual: this many units in the last place of the largest coordinate.
+const FLOOR_ULPS: f32 = 4.0;
+/// The fewest sweeps a solve spends trying to meet the accuracy after its residual first met the
+/// tolerance (see [`Schedule::settled`]).
+const FLOOR_SWEEPS: u32 = 64;
 
 impl Schedule {
     /// The schedule at the start of a solve of a net with mean arc rest length `mean_rest_len`.
@@ -120,7 +139,83 @@ impl Schedule {
             damping: 1.0,
             tol_cm: config.tolerance * mean_rest_len,
             mean: mean_rest_len,
+            accuracy: config.accuracy,
+            plain_window: (0.0, 0),
+            plain_decay: None,
+            window_lambda: None,
+            first_claim: None,
         }
+    }
+
+    /// Follows the residual norm's decay over windows of [`ADAPT_WINDOW`] plain sweeps.
+    fn observe_plain_decay(&mut self, accelerating: bool, norm: f64) {
+        if accelerating {
+            self.plain_window = (0.0, 0);
+            return;
+        }
+        let (start, n) = self.plain_window;
+        if n == 0 || start <= 0.0 {
+            self.plain_window = (norm, 1);
+        } else if n == ADAPT_WINDOW {
+            if norm > 0.0 {
+                let q = (norm / start).powf(1.0 / f64::from(ADAPT_WINDOW)) as f32;
+                self.plain_decay = Some(q.clamp(RHO_RANGE.0, RHO_RANGE.1));
+            }
+            self.plain_window = (norm, 1);
+        } else {
+            self.plain_window.1 += 1;
+        }
+    }
+
+    /// The eigenvalue of the plain iteration that the residual decays as now: what the last
+    /// window of accelerated sweeps showed, else the last window of plain sweeps, else the
+    /// Chebyshev radius (configured or estimated), else the largest radius the schedule allows
+    /// (the cautious guess). The radius [`Schedule::adapt`] raises is a bound for the weights,
+    /// not the mode the residual is in: a solve that raised it early for a slow transient would
+    /// read every later residual as that slow.
+    fn lambda(&self) -> f32 {
+        let accelerated = self.since_restart > self.delay;
+        let seen = if accelerated {
+            self.window_lambda.or(self.plain_decay)
+        } else {
+            self.plain_decay.or(self.window_lambda)
+        };
+        seen.or(self.rho).unwrap_or(RHO_RANGE.1).min(RHO_RANGE.1)
+    }
+
+    /// Whether a solve whose residual was below tolerance once is done trying to meet the
+    /// accuracy after `sweeps` sweeps: it has run as many sweeps again as it took to get there (at
+    /// least [`FLOOR_SWEEPS`]). Where the estimate stays above the accuracy that long, the
+    /// residual is at a floor (rounding, constraints switching or creeping at their limits), which
+    /// the linear estimate overstates many times (measured on the ICT head). A count of sweeps,
+    /// so the GPU's batches end where it falls.
+    pub(crate) fn settled(&self, sweeps: u32) -> bool {
+        self.first_claim
+            .is_some_and(|claimed| sweeps.saturating_sub(claimed) > claimed.max(FLOOR_SWEEPS))
+    }
+
+    /// Whether a solve whose residual fell below tolerance ([`Step::Converged`]) may stop, given
+    /// the largest displacement from rest of a free point (`moved_cm`) and the largest coordinate
+    /// (`extent_cm`). Sets the report's error estimate; when the estimate is above what
+    /// [`SolverConfig::accuracy`] allows, lowers the tolerance to the residual that would meet it,
+    /// marks the report not converged, and says to go on.
+    pub(crate) fn accept(&mut self, report: &mut SolveReport, moved_cm: f32, extent_cm: f32) -> bool {
+        let r = report.residual * self.mean;
+        let gap = 1.0 - self.lambda();
+        report.error_estimate_cm = r / gap;
+        if self.accuracy <= 0.0 {
+            return true;
+        }
+        // An error below the tolerance's own length is met whatever the displacement.
+        let allowed = (self.accuracy * moved_cm).max(self.tol_cm);
+        let floor = FLOOR_ULPS * extent_cm * f32::EPSILON;
+        self.first_claim.get_or_insert(report.sweeps);
+        if report.error_estimate_cm <= allowed || r <= floor || self.settled(report.sweeps) {
+            return true;
+        }
+        self.tol_cm = (allowed * gap).max(floor);
+        report.converged = false;
+        false
     }
 
     /// Starts from the spectral radius an earlier solve of the same net raised its own to (see
@@ -186,18 +281,21 @@ impl Schedule {
         if self.window_norm > 0.0 && norm > 0.0 {
             let q = (norm / self.window_norm).powf(1.0 / f64::from(ADAPT_WINDOW));
             let rho = f64::from(rho);
+            // The eigenvalue lambda whose mode decays by q a sweep under the two-term recurrence
+            // e' = omega lambda e + (1 - omega) e_prev: q^2 - omega lambda q + omega - 1 = 0.
+            let omega = f64::from(self.omega);
+            let lambda = if q < 1.0 {
+                (q * q + omega - 1.0) / (omega * q)
+            } else {
+                1.0
+            };
+            self.window_lambda = Some((lambda as f32).clamp(RHO_RANGE.0, RHO_RANGE.1));
             let promised = 2.0 / (1.0 + (1.0 - rho * rho).max(0.0).sqrt()) - 1.0;
-            if q < 1.0 && q > promised + ADAPT_SLOW * (1.0 - promised) {
-                // The eigenvalue lambda whose mode decays by q a sweep under the two-term recurrence
-                // e' = omega lambda e + (1 - omega) e_prev: q^2 - omega lambda q + omega - 1 = 0.
-                let omega = f64::from(self.omega);
-                let lambda = (q * q + omega - 1.0) / (omega * q);
-                if lambda > rho {
-                    // A window's decay can be a transient of the recurrence as much as a slow mode:
-                    // the gap to 1 shrinks at most fourfold a window.
-                    let raised = lambda.min(1.0 - 0.25 * (1.0 - rho));
-                    self.rho = Some((raised as f32).clamp(RHO_RANGE.0, RHO_RANGE.1));
-                }
+            if q < 1.0 && q > promised + ADAPT_SLOW * (1.0 - promised) && lambda > rho {
+                // A window's decay can be a transient of the recurrence as much as a slow mode:
+                // the gap to 1 shrinks at most fourfold a window.
+                let raised = lambda.min(1.0 - 0.25 * (1.0 - rho));
+                self.rho = Some((raised as f32).clamp(RHO_RANGE.0, RHO_RANGE.1));
             }
         }
         self.window_norm = norm;
@@ -211,7 +309,9 @@ impl Schedule {
         report.residual = r / self.mean;
         report.largest_move_cm = s.move_max;
         let first = *self.first_residual.get_or_insert(r.max(f32::MIN_POSITIVE));
-        if r <= self.tol_cm {
+        self.observe_plain_decay(accelerating, s.residual_sq.sqrt());
+        if r <= self.tol_cm || self.settled(report.sweeps) {
+            // The caller measures the displacement and asks [`Schedule::accept`].
             report.converged = true;
             return Step::Converged;
         }
@@ -275,12 +375,7 @@ mod tests {
     use super::*;
 
     fn run(s: &mut Schedule, residuals: impl Iterator<Item = f32>) {
-        let mut report = SolveReport {
-            converged: false,
-            sweeps: 0,
-            residual: f32::INFINITY,
-            largest_move_cm: 0.0,
-        };
+        let mut report = SolveReport::NONE;
         for (sweep, r) in residuals.enumerate() {
             let (_, accelerating) = s.plan();
             let seen = Observed {
@@ -315,12 +410,7 @@ mod tests {
     fn mode(lambda: f32, sweeps: usize) -> Option<f32> {
         let config = SolverConfig::default();
         let mut s = Schedule::new(&config, 1.0);
-        let mut report = SolveReport {
-            converged: false,
-            sweeps: 0,
-            residual: f32::INFINITY,
-            largest_move_cm: 0.0,
-        };
+        let mut report = SolveReport::NONE;
         let (mut e, mut prev) = (1.0f64, 1.0f64);
         for sweep in 0..sweeps {
             let (omega, accelerating) = s.plan();
@@ -340,6 +430,64 @@ mod tests {
         }
         s.rho
     }
+
+    /// A solve of one linear mode with eigenvalue `lambda`, starting 1 cm from equilibrium, on a
+    /// net whose largest displacement is 1 cm, stopped by the schedule's rules with `accuracy`:
+    /// the sweeps, the true error left, and the report.
+    fn solve_mode(lambda: f64, accuracy: f32) -> (u32, f64, SolveReport) {
+        let config = SolverConfig {
+            tolerance: 1.0e-4,
+            accuracy,
+            ..SolverConfig::default()
+        };
+        let mut s = Schedule::new(&config, 1.0);
+        let mut report = SolveReport::NONE;
+        let (mut e, mut prev) = (1.0f64, 1.0f64);
+        for sweep in 0..20_000 {
+            let (omega, accelerating) = s.plan();
+            let next = f64::from(omega) * lambda * e + (1.0 - f64::from(omega)) * prev;
+            let r = (next * (1.0 - lambda)).abs() as f32;
+            let seen = Observed {
+                residual_max: r,
+                residual_sq: f64::from(r * r),
+                move_max: (next - e).abs() as f32,
+            };
+            let step = s.observe(sweep, seen, accelerating, &mut report);
+            (prev, e) = (e, next);
+            match step {
+                Step::ResetPrev => prev = e,
+                Step::Converged if s.accept(&mut report, 1.0, 10.0) => return (sweep + 1, e.abs(), report),
+                _ => {}
+            }
+        }
+        panic!("the mode did not converge: error {e}");
+    }
+
+    #[test]
+    fn a_solve_goes_on_until_its_estimated_error_meets_the_accuracy() {
+        // A smooth mode at 0.998: where its residual first meets the tolerance (1e-4), the mode
+        // is 1 / (1 - 0.998) = 500 times as far, 5 % of the displacement.
+        let (early, far, _) = solve_mode(0.998, 0.0);
+        assert!(far > 0.03, "the residual rule alone stops {far} cm away");
+        // With the default accuracy (1 %) the solve goes on until the estimate is within it, and
+        // the estimate is near the error that is truly left.
+        let (sweeps, near, report) = solve_mode(0.998, DEFAULT_ACCURACY_FOR_TESTS);
+        assert!(report.converged && sweeps > early, "{sweeps} sweeps after {early}");
+        assert!(near <= 0.012, "the error left is {near} cm, over 1 % of 1 cm");
+        let ratio = f64::from(report.error_estimate_cm) / near;
+        assert!(
+            (0.5..=3.0).contains(&ratio),
+            "estimate {} for an error of {near}",
+            report.error_estimate_cm
+        );
+        // A fast mode meets the accuracy as soon as its residual meets the tolerance.
+        let (fast, fast_err, _) = solve_mode(0.9, DEFAULT_ACCURACY_FOR_TESTS);
+        let (fast_plain_rule, _, _) = solve_mode(0.9, 0.0);
+        assert_eq!(fast, fast_plain_rule);
+        assert!(fast_err < 1.0e-2);
+    }
+
+    const DEFAULT_ACCURACY_FOR_TESTS: f32 = crate::solver::DEFAULT_ACCURACY;
 
     #[test]
     fn a_slow_mode_raises_the_spectral_radius_to_its_eigenvalue() {

@@ -66,5 +66,7 @@ pub(super) fn one_pass(solver: &mut Solver) -> Result<SolveReport, SolveError> {
         sweeps: 1,
         residual,
         largest_move_cm: largest,
+        // One pass: no contraction rate to estimate the error from.
+        error_estimate_cm: f32::INFINITY,
     })
 }

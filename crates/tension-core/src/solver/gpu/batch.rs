@@ -36,6 +36,7 @@ fn control(sched: &Schedule) -> Control {
 fn params_for(
     solver: &Solver,
     b: &NetBuffers,
+    tol_cm: f32,
     slot: usize,
     omega: f32,
     gamma_scale: f32,
@@ -49,7 +50,7 @@ fn params_for(
         partial_count: b.partial_count,
         gamma: solver.config.gamma * gamma_scale,
         omega,
-        tol_cm: solver.config.tolerance * solver.net.mean_rest_len,
+        tol_cm,
         mean_rest_len: solver.net.mean_rest_len,
         slot: slot as u32,
         accelerating: accelerating as u32,
@@ -83,7 +84,7 @@ pub(crate) fn sweep_with(solver: &mut Solver, omega: f32, sweep_no: u32) -> Resu
 fn sweep_on(solver: &mut Solver, b: &mut NetBuffers, omega: f32, sweep_no: u32) -> Result<SweepStats, SolveError> {
     let mut encoder = b.gpu.shared.device.create_command_encoder(&Default::default());
     b.sync(solver, true, &mut encoder);
-    let mut p = params_for(solver, b, 0, omega, 1.0, false, true);
+    let mut p = params_for(solver, b, -1.0, 0, omega, 1.0, false, true);
     // A lone sweep is never converged or diverging: only non-finite values halt it.
     p.tol_cm = -1.0;
     p.mean_rest_len = f32::MAX;
@@ -119,12 +120,7 @@ pub(crate) fn solve_for(solver: &mut Solver, max_sweeps: u32) -> Result<SolveRep
 }
 
 fn solve_on(solver: &mut Solver, b: &mut NetBuffers, max_sweeps: u32) -> Result<SolveReport, SolveError> {
-    let mut report = SolveReport {
-        converged: false,
-        sweeps: 0,
-        residual: f32::INFINITY,
-        largest_move_cm: 0.0,
-    };
+    let mut report = SolveReport::NONE;
     let mut sched = Schedule::new(&solver.config, solver.net.mean_rest_len).with_learned_rho(solver.learned_rho);
     let mut encoder = b.gpu.shared.device.create_command_encoder(&Default::default());
     // As on the CPU, a solve starts with prev = x.
@@ -144,14 +140,17 @@ fn solve_on(solver: &mut Solver, b: &mut NetBuffers, max_sweeps: u32) -> Result<
             params.push(params_for(
                 solver,
                 b,
+                plan.tol_cm,
                 params.len(),
                 omega,
                 plan.gamma_scale(),
                 acc,
                 first,
             ));
-            // The schedule may change its radius after this sweep: the batch ends there.
-            let ends = plan.estimates_rho(acc) || plan.ends_window(acc);
+            // The schedule may change its radius after this sweep, or stop trying to meet the
+            // accuracy: the batch ends there.
+            let count = sweep + params.len() as u32;
+            let ends = plan.estimates_rho(acc) || plan.ends_window(acc) || plan.settled(count);
             plan.since_restart += 1;
             if ends {
                 break;
@@ -186,7 +185,16 @@ fn solve_on(solver: &mut Solver, b: &mut NetBuffers, max_sweeps: u32) -> Result<
             match step {
                 Step::Continue => {}
                 Step::ResetPrev => reset_prev = true,
-                Step::Converged => return Ok(report),
+                Step::Converged => {
+                    // The GPU halted on this sweep (below its tolerance, which is the schedule's),
+                    // or the schedule settled there, where the batch was planned to end.
+                    // The positions come back to measure the displacement the rule reads.
+                    b.download(solver, false)?;
+                    let (moved, extent) = solver.displacement();
+                    if sched.accept(&mut report, moved, extent) {
+                        return Ok(report);
+                    }
+                }
                 Step::Diverged(e) => return Err(e),
             }
         }
