@@ -491,7 +491,14 @@ impl EditorApp {
         if self.project.table != before.table {
             self.table = self.project.table().unwrap_or_default();
         }
-        if !same_physics(&self.project.layout, &before.layout) {
+        let names_only = self.project.layout != before.layout && {
+            let mut other = self.project.clone();
+            other.layout = before.layout.clone();
+            other == *before && same_physics(&self.project.layout, &before.layout)
+        };
+        if names_only {
+            // A rename moves nothing: no new rig, no new pose.
+        } else if !same_physics(&self.project.layout, &before.layout) {
             self.request_rig();
         } else {
             self.request_pose(increments);

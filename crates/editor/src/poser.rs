@@ -312,9 +312,29 @@ fn solver_thread(head: HeadSource, requests: Receiver<Request>, updates: Sender<
 }
 
 /// Solves one pose increment by increment, sending each frame; returns a newer request that
-/// arrived meanwhile (the pose then stops at the frame reached).
+/// arrived meanwhile (the pose then stops at the frame reached). The increments before the last
+/// stop on the residual alone (the solver's accuracy rule is for the last): they are previews on
+/// the way, shown early so a change is visible at once, and the last goes on from them to within
+/// the accuracy, as `Face::settle_status` does.
 fn pose(
     f: &mut Face,
+    id: u64,
+    muscles: &MuscleStatus,
+    rigid: &RigidStatus,
+    increments: u32,
+    requests: &Receiver<Request>,
+    updates: &Sender<Update>,
+) -> Option<Request> {
+    let base = *f.solver().config();
+    let next = pose_steps(f, base, id, muscles, rigid, increments, requests, updates);
+    f.set_solver_config(base);
+    next
+}
+
+#[allow(clippy::too_many_arguments)]
+fn pose_steps(
+    f: &mut Face,
+    base: tension_core::SolverConfig,
     id: u64,
     muscles: &MuscleStatus,
     rigid: &RigidStatus,
@@ -342,6 +362,11 @@ fn pose(
         return None;
     }
     loop {
+        let last = steps.done() + 1 >= of;
+        f.set_solver_config(tension_core::SolverConfig {
+            accuracy: if last { base.accuracy } else { 0.0 },
+            ..base
+        });
         match f.step_status(&mut steps) {
             Ok(Some(inc)) => {
                 let done = steps.done();

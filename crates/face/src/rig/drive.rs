@@ -328,6 +328,8 @@ impl Face {
                 let loose = steps.done() + 1 < steps.of();
                 self.solver.set_config(SolverConfig {
                     tolerance: config.tolerance * if loose { SETTLE_LOOSENESS } else { 1.0 },
+                    // The path only: the last increment meets the accuracy.
+                    accuracy: if loose { 0.0 } else { config.accuracy },
                     ..config
                 });
                 if let Some(inc) = self.step_status(&mut steps)? {
