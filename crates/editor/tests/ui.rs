@@ -831,15 +831,7 @@ fn a_muscle_is_painted_with_the_brush_and_pulls_the_painted_skin() {
         return;
     }
     let mut h = harness(None);
-    let layout = h.state().project().layout.clone();
-    let i = layout
-        .muscles
-        .iter()
-        .position(|e| e.muscle == facs::Muscle::ZygomaticusMajor)
-        .expect("a zygomaticus");
-    h.get_by_label(&format!("{i:2} zygomaticus_major (R+L)"))
-        .click_accesskit();
-    h.run_steps(2);
+    let i = select_zygomaticus(&mut h);
     h.get_by_label("Paint insertion").click();
     h.run_steps(2);
     assert!(h.state().brush().is_some(), "the brush is on");
@@ -1011,15 +1003,7 @@ fn a_muscle_is_renamed_in_its_name_box_and_keeps_the_name_through_undo_save_and_
     let dir = tempfile::tempdir().expect("temp dir");
     let path = dir.path().join("named.tension.json");
     let mut h = harness(None);
-    let layout = h.state().project().layout.clone();
-    let i = layout
-        .muscles
-        .iter()
-        .position(|e| e.muscle == facs::Muscle::ZygomaticusMajor)
-        .expect("a zygomaticus");
-    h.get_by_label(&format!("{i:2} zygomaticus_major (R+L)"))
-        .click_accesskit();
-    h.run_steps(2);
+    let i = select_zygomaticus(&mut h);
     type_name(&mut h, "smile puller");
     let entry = &h.state().project().layout.muscles[i];
     assert_eq!(entry.name.as_deref(), Some("smile puller"), "Enter lands the name");
@@ -1067,4 +1051,21 @@ fn type_name(h: &mut Harness<'static, EditorApp>, text: &str) {
     h.run_steps(2);
     h.key_press(egui::Key::Enter);
     h.run_steps(3);
+}
+
+/// Selects the zygomaticus major's entry in the muscle list (through its accessibility action:
+/// the list scrolls) and returns its index.
+fn select_zygomaticus(h: &mut Harness<'static, EditorApp>) -> usize {
+    let i = h
+        .state()
+        .project()
+        .layout
+        .muscles
+        .iter()
+        .position(|e| e.muscle == facs::Muscle::ZygomaticusMajor)
+        .expect("a zygomaticus");
+    h.get_by_label(&format!("{i:2} zygomaticus_major (R+L)"))
+        .click_accesskit();
+    h.run_steps(2);
+    i
 }
