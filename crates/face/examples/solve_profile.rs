@@ -5,7 +5,10 @@
 //! (default AUs: the ICT-FaceKit reference units). With `ACCURACY=1` it measures instead how far
 //! the faces' default four increments leave each change from its equilibrium (the change solved in
 //! one increment to 1e-6 of the mean arc), in one increment and in four, as a share of the
-//! largest displacement, beside the solver's own estimate of it. On the ICT head:
+//! largest displacement, beside the solver's own estimate of it; `REFINE=1` also solves each end
+//! state on to the f32 floor and says how far that moved it (a state that moves little but stays
+//! far from the reference settled in another equilibrium). `COARSE_EVERY=N` runs the solver with
+//! a coarse correction every N sweeps (`SolverConfig::coarse_every`). On the ICT head:
 //! `cargo run --release -p face --example solve_profile -- ../shared/faces/ict-facekit/ict_skin_face_headneck.obj ../shared/faces/ict-facekit/landmarks.json`
 use face::Face;
 use face::rig::{MuscleLayout, RigConfig, RigInput};
@@ -38,7 +41,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         RigInput::new(&imported.mesh, &lm),
         &MuscleLayout::default_layout()?,
         &RigConfig::default(),
-        Face::default_solver_config(),
+        tension_core::SolverConfig {
+            coarse_every: std::env::var("COARSE_EVERY")
+                .ok()
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(0),
+            ..Face::default_solver_config()
+        },
     )?;
     let net = face.solver().net();
     let free = net.kinds().iter().filter(|k| k.is_free()).count();
@@ -87,6 +96,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     100.0 * err / moved,
                     100.0 * estimate / moved
                 );
+                if std::env::var_os("REFINE").is_some() {
+                    let before = f.skin_positions();
+                    let mut g = f.clone();
+                    g.set_solver_config(tension_core::SolverConfig {
+                        tolerance: 1e-6,
+                        max_sweeps: 20_000,
+                        ..*face.solver().config()
+                    });
+                    g.apply_status(&m, &r, |_, _| {})?;
+                    let d = |a: &[glam::Vec3], b: &[glam::Vec3]| {
+                        a.iter().zip(b).map(|(a, b)| (*a - *b).length()).fold(0.0f32, f32::max)
+                    };
+                    let after = g.skin_positions();
+                    print!(
+                        " refined: moved {:.2} %, from the reference {:.2} % |",
+                        100.0 * d(&before, &after) / moved,
+                        100.0 * d(&after, &want) / moved
+                    );
+                }
             }
             println!();
         }

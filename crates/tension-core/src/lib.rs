@@ -51,7 +51,7 @@ pub use rigid::{Glide, Hinge, MAX_GLIDE_TURN_RAD, RigidBody};
 #[cfg(feature = "gpu")]
 pub use solver::gpu::{DEFAULT_SWEEPS_PER_READBACK, GpuSolver};
 pub use solver::{
-    Acceleration, Backend, BackendChoice, DEFAULT_ACCURACY, ReflectionMode, SolveReport, Solver, SolverConfig,
-    SweepStats, project_floor,
+    Acceleration, Backend, BackendChoice, DEFAULT_ACCURACY, DEFAULT_COARSE_EVERY, ReflectionMode, SolveReport, Solver,
+    SolverConfig, SweepStats, project_floor,
 };
 pub use spring::{ArcForce, LIMIT_GUARD, SpringLaw};

@@ -1013,3 +1013,80 @@ fn a_strong_fiber_near_its_anchor_settles_instead_of_swinging() {
         );
     }
 }
+
+#[test]
+fn a_coarse_correction_takes_out_the_smooth_error_that_the_sweeps_leave() {
+    // A sheet large enough that its smooth modes, not its neighbours, set the pace of the sweeps.
+    let sh = sheet(&SheetSpec::new(64, 64)).unwrap();
+    let m = sh.muscle.unwrap();
+    let solve = |config: SolverConfig| {
+        let mut s = Solver::new(sh.net.clone(), config);
+        s.set_activation(m, 1.0).unwrap();
+        let r = s.solve().unwrap();
+        (s, r)
+    };
+    let base = SolverConfig {
+        backend: Backend::Parallel,
+        ..SolverConfig::default()
+    };
+    let (exact, _) = solve(SolverConfig {
+        tolerance: 1.0e-8,
+        accuracy: 0.0,
+        max_sweeps: 40_000,
+        ..base
+    });
+    let moved = exact
+        .positions()
+        .iter()
+        .zip(sh.net.rest_positions())
+        .map(|(a, b)| (Vec3::from_slice(a) - *b).length())
+        .fold(0.0, f32::max);
+    let error = |s: &Solver| {
+        s.positions()
+            .iter()
+            .zip(exact.positions())
+            .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
+            .fold(0.0, f32::max)
+    };
+    let (sweeps, rs) = solve(base);
+    let coarse_config = SolverConfig {
+        coarse_every: tension_core::DEFAULT_COARSE_EVERY,
+        ..base
+    };
+    let (coarse, rc) = solve(coarse_config);
+    assert!(rs.converged && rc.converged, "{rs:?} {rc:?}");
+    // The sweeps alone stop where their estimate, read from the residual, says 1 %; the smooth error
+    // of a sheet this size hides from the residual (measured: 2.2 % left). A coarse correction, which
+    // must also find almost nothing left before the solve may stop, leaves it within the 1 % (0.36 %
+    // measured), in no more sweeps.
+    let (es, ec) = (error(&sweeps), error(&coarse));
+    assert!(
+        ec <= 0.0125 * moved,
+        "with coarse corrections {ec} cm from the equilibrium of {moved} cm"
+    );
+    assert!(
+        ec < 0.5 * es,
+        "with coarse corrections {ec} cm from the equilibrium, without {es} cm"
+    );
+    assert!(
+        rc.sweeps <= rs.sweeps,
+        "with coarse corrections {} sweeps, without {}",
+        rc.sweeps,
+        rs.sweeps
+    );
+    // The correction is computed per point and per aggregate in a fixed order: the reference
+    // backend lands where the parallel one does.
+    let (reference, rr) = solve(SolverConfig {
+        backend: Backend::Reference,
+        ..coarse_config
+    });
+    assert_eq!(rr.sweeps, rc.sweeps);
+    let l = sh.net.mean_rest_len();
+    let diff = reference
+        .positions()
+        .iter()
+        .zip(coarse.positions())
+        .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
+        .fold(0.0, f32::max);
+    assert!(diff < 1.0e-4 * l, "reference and parallel differ by {diff} cm");
+}

@@ -9,6 +9,7 @@
 //! one-pass reflection wave) and `gpu` (feature `gpu`: the same sweep in WGSL compute shaders,
 //! chosen by [`Backend::Gpu`]).
 
+mod coarse;
 mod forces;
 pub(crate) mod gpu;
 mod parallel;
@@ -106,6 +107,15 @@ pub enum ReflectionMode {
 /// The default [`SolverConfig::accuracy`]: 1 % of the pose's largest displacement.
 pub const DEFAULT_ACCURACY: f32 = 0.01;
 
+/// A period for [`SolverConfig::coarse_every`]: a coarse correction every 20 sweeps (and one to
+/// confirm a claimed convergence). Measured on the ICT head's rig (2 cores, AVX2), it halves the
+/// sweeps of a change (2,774 -> 1,255 for ten units in one increment) with frames as close to
+/// their equilibrium, but a correction costs about eleven of this CPU's vectorised sweeps, so the
+/// time is the same in all and the median change slower; only the slowest changes gain (12E in
+/// one increment 3.6x). Off by default, in [`SolverConfig::default`] and in the face rig's
+/// solver, until the correction is cheaper; the GPU path runs without it.
+pub const DEFAULT_COARSE_EVERY: u32 = 20;
+
 /// Solver settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverConfig {
@@ -121,6 +131,12 @@ pub struct SolverConfig {
     /// whose residual has reached the f32 floor of the positions (or stopped improving for 64
     /// sweeps: a floor of switching constraints) stops there, reporting the estimate.
     pub accuracy: f32,
+    /// Sweeps between coarse corrections (0: none), on the CPU backends: every this many sweeps
+    /// the smooth error that the sweeps leave is solved for on a coarse net of aggregates and taken
+    /// out, and a solve that claims convergence is confirmed by one more correction finding almost
+    /// nothing to correct. See [`DEFAULT_COARSE_EVERY`] for what it gains; the GPU path runs
+    /// without it.
+    pub coarse_every: u32,
     /// Iteration cap per solve; hitting it is reported as not converged.
     pub max_sweeps: u32,
     /// Damping of each move, in (0, 1]: `gamma = 1` moves by exactly F / K.
@@ -138,6 +154,7 @@ impl Default for SolverConfig {
         Self {
             tolerance: 1.0e-4,
             accuracy: DEFAULT_ACCURACY,
+            coarse_every: 0,
             max_sweeps: 20_000,
             gamma: 0.9,
             acceleration: Acceleration::Chebyshev {
@@ -285,6 +302,10 @@ pub struct Solver {
     /// for about a tenth more sweeps (see the README's performance notes).
     pub(crate) learned_rho: Option<f32>,
     pool: Option<std::sync::Arc<rayon::ThreadPool>>,
+    /// The net's aggregates for the coarse correction, grouped at the first solve that needs them,
+    /// and the correction's buffers.
+    aggregates: Option<std::sync::Arc<coarse::Aggregates>>,
+    coarse_buffers: coarse::Workspace,
     #[cfg(feature = "gpu")]
     gpu: gpu::GpuSlot,
 }
@@ -317,6 +338,8 @@ impl Solver {
             net,
             config,
             pool: None,
+            aggregates: None,
+            coarse_buffers: Default::default(),
             #[cfg(feature = "gpu")]
             gpu: Default::default(),
         };
@@ -723,7 +746,11 @@ impl Solver {
         let mut schedule = Schedule::new(&self.config, self.net.mean_rest_len).with_learned_rho(self.learned_rho);
         self.prev.copy_from_slice(&self.x);
         let mut report = SolveReport::NONE;
+        let mut coarse = CoarseRun::default();
         for sweep in 0..max_sweeps {
+            if self.config.coarse_every > 0 && sweep > 0 && sweep % self.config.coarse_every == 0 {
+                coarse.last = Some((sweep, self.coarse_correct()));
+            }
             let (omega, accelerating) = schedule.plan();
             let stats = self.cpu_sweep(omega, schedule.gamma_scale(), sweep)?;
             let observed = Observed {
@@ -741,13 +768,73 @@ impl Solver {
                 Step::Converged => {
                     let (moved, extent) = self.displacement();
                     if schedule.accept(&mut report, moved, extent) {
-                        return Ok(report);
+                        if self.config.coarse_every == 0 || self.config.accuracy <= 0.0 {
+                            return Ok(report);
+                        }
+                        // The claim stands when a coarse correction finds little left to
+                        // correct; the sweeps' floor rule ends a solve whose corrections keep
+                        // finding more only after three times as many sweeps again.
+                        let allowed = (self.config.accuracy * moved).max(schedule.tol_cm);
+                        if coarse.confirms(self, sweep, allowed, &mut report)
+                            || schedule.settled_after(report.sweeps, 3)
+                        {
+                            return Ok(report);
+                        }
                     }
                 }
                 Step::Diverged(e) => return Err(e),
             }
         }
         Ok(report)
+    }
+
+    /// One coarse correction of the current state (see [`coarse`]); the previous positions move
+    /// with it, so a Chebyshev recurrence goes on from the corrected state.
+    fn coarse_correct(&mut self) -> coarse::Correction {
+        let agg = self
+            .aggregates
+            .get_or_insert_with(|| std::sync::Arc::new(coarse::Aggregates::new(&self.net)))
+            .clone();
+        self.update_external_forces();
+        let (net, ext, floors, backend, pool) = (
+            &self.net,
+            &self.ext,
+            &self.floors,
+            self.config.backend,
+            self.pool.as_deref(),
+        );
+        let state = coarse::State {
+            net,
+            agg: &agg,
+            ext,
+            floors,
+            pool: (backend != Backend::Reference).then_some(pool),
+        };
+        // The residual moves of a state, by the solver's own sweep.
+        let mut plain = |x: &[[f32; 4]], out: &mut [[f32; 4]]| {
+            let input = SweepInput {
+                x,
+                prev: x,
+                ext,
+                floors,
+                gamma: 1.0,
+                omega: 1.0,
+            };
+            match backend {
+                Backend::Reference => reference::sweep(net, &input, out),
+                Backend::Parallel | Backend::Gpu => parallel::sweep(net, &input, out, pool),
+            };
+        };
+        self.out.copy_from_slice(&self.x);
+        let c = coarse::correct(&state, &mut self.coarse_buffers, &mut self.x, &mut plain);
+        if c.step > 0.0 {
+            for ((p, x), before) in self.prev.iter_mut().zip(&self.x).zip(&self.out) {
+                for k in 0..3 {
+                    p[k] += x[k] - before[k];
+                }
+            }
+        }
+        c
     }
 
     /// The largest displacement of a free point from its rest position, and the largest
@@ -803,5 +890,62 @@ impl Solver {
     /// Bytes held by the solver's state arrays plus its net.
     pub fn memory_bytes(&self) -> usize {
         self.net.memory_bytes() + (self.x.len() * 4) * 16 + self.floors.len() * 16
+    }
+}
+
+/// What a solve remembers of its coarse corrections (see [`SolverConfig::coarse_every`]).
+#[derive(Debug, Default)]
+struct CoarseRun {
+    /// The sweep of the last correction and what it did.
+    last: Option<(u32, coarse::Correction)>,
+}
+
+/// A claimed convergence stands when a coarse correction moves no point by more than this share of
+/// the allowed error: the correction finds most of the smooth error there is (the rest is what the
+/// sweeps' estimate covers), so what it finds bounds what is left. Measured against floor
+/// references on the ICT head, the error left was at most 1.1x what the correction found, about
+/// twice where the correction itself was not taken.
+const CONFIRM_SHARE: f32 = 0.5;
+/// A correction is tried at a claim only this many sweeps after the last one, so the sweeps first
+/// even out the jumps between aggregates that the last one left.
+const CONFIRM_GAP: u32 = 8;
+
+impl CoarseRun {
+    /// Whether the solve's claim of convergence after sweep `sweep` stands: the last coarse
+    /// correction (a fresh one where the last is older than [`SolverConfig::coarse_every`] sweeps,
+    /// or found too much) moved no point by more than [`CONFIRM_SHARE`] of `allowed` (cm). A
+    /// correction that was not taken (the force did not fall along it) leaves the claim to the
+    /// sweeps' own estimate. Where a fresh correction finds too much, it stays applied and the
+    /// solve goes on.
+    fn confirms(&mut self, solver: &mut Solver, sweep: u32, allowed: f32, report: &mut SolveReport) -> bool {
+        let small = |c: &coarse::Correction| c.largest_move_cm <= CONFIRM_SHARE * allowed;
+        let recent = self
+            .last
+            .filter(|(at, _)| sweep.saturating_sub(*at) < solver.config.coarse_every);
+        if let Some((_, c)) = recent {
+            if c.step > 0.0 && small(&c) {
+                report.error_estimate_cm = report.error_estimate_cm.max(c.largest_move_cm / CONFIRM_SHARE);
+                return true;
+            }
+            if sweep.saturating_sub(self.last.map_or(0, |l| l.0)) < CONFIRM_GAP {
+                report.converged = false;
+                return false;
+            }
+        }
+        let before = solver.x.clone();
+        let prev = solver.prev.clone();
+        let c = solver.coarse_correct();
+        self.last = Some((sweep + 1, c));
+        if c.step == 0.0 || small(&c) {
+            // Nothing worth keeping: the claim stands on the state it was made on.
+            solver.x = before;
+            solver.prev = prev;
+            if c.step > 0.0 {
+                report.error_estimate_cm = report.error_estimate_cm.max(c.largest_move_cm / CONFIRM_SHARE);
+            }
+            return true;
+        }
+        report.converged = false;
+        false
     }
 }

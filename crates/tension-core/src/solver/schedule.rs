@@ -190,8 +190,14 @@ impl Schedule {
     /// the linear estimate overstates many times (measured on the ICT head). A count of sweeps,
     /// so the GPU's batches end where it falls.
     pub(crate) fn settled(&self, sweeps: u32) -> bool {
+        self.settled_after(sweeps, 1)
+    }
+
+    /// Whether `times` times as many sweeps again as it took to claim convergence first (at least
+    /// `times` x [`FLOOR_SWEEPS`]) have run since (see [`Schedule::settled`]).
+    pub(crate) fn settled_after(&self, sweeps: u32, times: u32) -> bool {
         self.first_claim
-            .is_some_and(|claimed| sweeps.saturating_sub(claimed) > claimed.max(FLOOR_SWEEPS))
+            .is_some_and(|claimed| sweeps.saturating_sub(claimed) > times * claimed.max(FLOOR_SWEEPS))
     }
 
     /// Whether a solve whose residual fell below tolerance ([`Step::Converged`]) may stop, given
