@@ -563,16 +563,35 @@ fn hitting_the_sweep_cap_is_reported_as_not_converged() {
     assert!(r.residual > s.config().tolerance);
 }
 
+/// The sheet's muscle at full activation, solved from rest under `config`.
+fn pull_sheet(sh: &tension_core::synthetic::Sheet, config: SolverConfig) -> (Solver, SolveReport) {
+    let mut s = Solver::new(sh.net.clone(), config);
+    s.set_activation(sh.muscle.unwrap(), 1.0).unwrap();
+    let r = s.solve().unwrap();
+    (s, r)
+}
+
+/// The largest distance between the points of two states, cm.
+fn farthest(a: &[[f32; 4]], b: &[[f32; 4]]) -> f32 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (Vec3::from_slice(p) - Vec3::from_slice(q)).length())
+        .fold(0.0, f32::max)
+}
+
+/// The largest displacement of a point of `s` from rest, cm.
+fn largest_displacement(s: &Solver) -> f32 {
+    s.positions()
+        .iter()
+        .zip(s.net().rest_positions())
+        .map(|(a, b)| (Vec3::from_slice(a) - *b).length())
+        .fold(0.0, f32::max)
+}
+
 #[test]
 fn chebyshev_reaches_the_same_equilibrium_in_fewer_sweeps() {
     let sh = sheet(&SheetSpec::new(40, 40)).unwrap();
-    let m = sh.muscle.unwrap();
-    let solve = |config: SolverConfig| {
-        let mut s = Solver::new(sh.net.clone(), config);
-        s.set_activation(m, 1.0).unwrap();
-        let r = s.solve().unwrap();
-        (s, r)
-    };
+    let solve = |config| pull_sheet(&sh, config);
     // The equilibrium itself: solved far past the tolerance below (to the f32 floor).
     let (exact, _) = solve(SolverConfig {
         tolerance: 1.0e-8,
@@ -594,19 +613,8 @@ fn chebyshev_reaches_the_same_equilibrium_in_fewer_sweeps() {
         rf.sweeps,
         rp.sweeps
     );
-    let error = |s: &Solver| {
-        s.positions()
-            .iter()
-            .zip(exact.positions())
-            .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
-            .fold(0.0, f32::max)
-    };
-    let moved = exact
-        .positions()
-        .iter()
-        .zip(sh.net.rest_positions())
-        .map(|(a, b)| (Vec3::from_slice(a) - *b).length())
-        .fold(0.0, f32::max);
+    let error = |s: &Solver| farthest(s.positions(), exact.positions());
+    let moved = largest_displacement(&exact);
     // The same stopping tolerance leaves the accelerated solve at least as close to the
     // equilibrium as plain Jacobi, and within 1 % of the largest displacement.
     let (ep, ef) = (error(&plain), error(&fast));
@@ -1018,13 +1026,7 @@ fn a_strong_fiber_near_its_anchor_settles_instead_of_swinging() {
 fn a_coarse_correction_takes_out_the_smooth_error_that_the_sweeps_leave() {
     // A sheet large enough that its smooth modes, not its neighbours, set the pace of the sweeps.
     let sh = sheet(&SheetSpec::new(64, 64)).unwrap();
-    let m = sh.muscle.unwrap();
-    let solve = |config: SolverConfig| {
-        let mut s = Solver::new(sh.net.clone(), config);
-        s.set_activation(m, 1.0).unwrap();
-        let r = s.solve().unwrap();
-        (s, r)
-    };
+    let solve = |config| pull_sheet(&sh, config);
     let base = SolverConfig {
         backend: Backend::Parallel,
         ..SolverConfig::default()
@@ -1035,19 +1037,8 @@ fn a_coarse_correction_takes_out_the_smooth_error_that_the_sweeps_leave() {
         max_sweeps: 40_000,
         ..base
     });
-    let moved = exact
-        .positions()
-        .iter()
-        .zip(sh.net.rest_positions())
-        .map(|(a, b)| (Vec3::from_slice(a) - *b).length())
-        .fold(0.0, f32::max);
-    let error = |s: &Solver| {
-        s.positions()
-            .iter()
-            .zip(exact.positions())
-            .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
-            .fold(0.0, f32::max)
-    };
+    let moved = largest_displacement(&exact);
+    let error = |s: &Solver| farthest(s.positions(), exact.positions());
     let (sweeps, rs) = solve(base);
     let coarse_config = SolverConfig {
         coarse_every: tension_core::DEFAULT_COARSE_EVERY,
@@ -1082,11 +1073,6 @@ fn a_coarse_correction_takes_out_the_smooth_error_that_the_sweeps_leave() {
     });
     assert_eq!(rr.sweeps, rc.sweeps);
     let l = sh.net.mean_rest_len();
-    let diff = reference
-        .positions()
-        .iter()
-        .zip(coarse.positions())
-        .map(|(a, b)| (Vec3::from_slice(a) - Vec3::from_slice(b)).length())
-        .fold(0.0, f32::max);
+    let diff = farthest(reference.positions(), coarse.positions());
     assert!(diff < 1.0e-4 * l, "reference and parallel differ by {diff} cm");
 }

@@ -49,7 +49,7 @@ const CG_MAX: usize = 400;
 /// Stiffness along a bone floor's normal of a point pressed onto it, as a multiple of its spring sum.
 const CONTACT_STIFFNESS: f32 = 10.0;
 /// The longest step the secant may take along a correction.
-const MAX_STEP: f64 = 3.0;
+pub(crate) const MAX_STEP: f32 = 3.0;
 /// Damped block-Jacobi steps that smooth a prolonged correction, and their damping.
 const SMOOTHING_STEPS: usize = 2;
 const SMOOTHING_DAMPING: f32 = 0.6;
@@ -526,7 +526,7 @@ pub(crate) fn correct(st: &State, ws: &mut Workspace, x: &mut [[f32; 4]], plain:
     if !(along0 > 0.0 && slope > 0.0) {
         return Correction::NONE;
     }
-    let step = (along0 / slope).min(MAX_STEP) as f32;
+    let step = (along0 / slope).min(f64::from(MAX_STEP)) as f32;
     if step != 1.0 {
         moved(x, &ws.e, step, &mut at);
     }

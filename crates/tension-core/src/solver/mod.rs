@@ -109,10 +109,10 @@ pub const DEFAULT_ACCURACY: f32 = 0.01;
 
 /// A period for [`SolverConfig::coarse_every`]: a coarse correction every 20 sweeps (and one to
 /// confirm a claimed convergence). Measured on the ICT head's rig (2 cores, AVX2), it halves the
-/// sweeps of a change (2,774 -> 1,255 for ten units in one increment) with frames as close to
+/// sweeps of a change (2,774 -> 1,299 for ten units in one increment) with frames as close to
 /// their equilibrium, but a correction costs about eleven of this CPU's vectorised sweeps, so the
-/// time is the same in all and the median change slower; only the slowest changes gain (12E in
-/// one increment 3.6x). Off by default, in [`SolverConfig::default`] and in the face rig's
+/// time is about the same in all and the median change slower; only the slowest changes gain (12E
+/// in one increment 2.1x). Off by default, in [`SolverConfig::default`] and in the face rig's
 /// solver, until the correction is cheaper; the GPU path runs without it.
 pub const DEFAULT_COARSE_EVERY: u32 = 20;
 
@@ -898,27 +898,33 @@ impl Solver {
 struct CoarseRun {
     /// The sweep of the last correction and what it did.
     last: Option<(u32, coarse::Correction)>,
+    /// Corrections refused in a row at claims.
+    refused: u32,
 }
 
 /// A claimed convergence stands when a coarse correction moves no point by more than this share of
-/// the allowed error: the correction finds most of the smooth error there is (the rest is what the
-/// sweeps' estimate covers), so what it finds bounds what is left. Measured against floor
-/// references on the ICT head, the error left was at most 1.1x what the correction found, about
-/// twice where the correction itself was not taken.
+/// the allowed error: a correction finds only part of the smooth error (in the ICT head's first
+/// trials, about half of what was left), so what it moves, doubled, is taken as the error's
+/// estimate. Measured against floor references on the ICT head, the corrected solves ended within
+/// 0.55 % in one increment (see the README's notes on the coarse correction).
 const CONFIRM_SHARE: f32 = 0.5;
 /// A correction is tried at a claim only this many sweeps after the last one, so the sweeps first
 /// even out the jumps between aggregates that the last one left.
 const CONFIRM_GAP: u32 = 8;
+/// Refused corrections in a row after which a claim stands on the sweeps' estimate alone.
+const REFUSALS: u32 = 3;
 
 impl CoarseRun {
     /// Whether the solve's claim of convergence after sweep `sweep` stands: the last coarse
     /// correction (a fresh one where the last is older than [`SolverConfig::coarse_every`] sweeps,
-    /// or found too much) moved no point by more than [`CONFIRM_SHARE`] of `allowed` (cm). A
-    /// correction that was not taken (the force did not fall along it) leaves the claim to the
-    /// sweeps' own estimate. Where a fresh correction finds too much, it stays applied and the
-    /// solve goes on.
+    /// or found too much) moved no point by more than [`CONFIRM_SHARE`] of `allowed` (cm), with a
+    /// secant step below the cap (a capped step moved less than the error along it). A correction
+    /// that was not taken (the force did not fall along it) defers the claim to the next one, and
+    /// after [`REFUSALS`] in a row leaves it to the sweeps' own estimate. Where a fresh correction
+    /// finds too much, it stays applied and the solve goes on.
     fn confirms(&mut self, solver: &mut Solver, sweep: u32, allowed: f32, report: &mut SolveReport) -> bool {
-        let small = |c: &coarse::Correction| c.largest_move_cm <= CONFIRM_SHARE * allowed;
+        // A correction whose secant step was capped moved less than the error along it.
+        let small = |c: &coarse::Correction| c.step < coarse::MAX_STEP && c.largest_move_cm <= CONFIRM_SHARE * allowed;
         let recent = self
             .last
             .filter(|(at, _)| sweep.saturating_sub(*at) < solver.config.coarse_every);
@@ -936,13 +942,25 @@ impl CoarseRun {
         let prev = solver.prev.clone();
         let c = solver.coarse_correct();
         self.last = Some((sweep + 1, c));
-        if c.step == 0.0 || small(&c) {
+        if c.step == 0.0 {
+            // Refused: the force does not fall along it (a constraint switching, or rounding). The
+            // state is as it was; the claim waits for the next correction, and stands on the
+            // sweeps' own estimate after [`REFUSALS`] in a row.
+            solver.x = before;
+            solver.prev = prev;
+            self.refused += 1;
+            if self.refused >= REFUSALS {
+                return true;
+            }
+            report.converged = false;
+            return false;
+        }
+        self.refused = 0;
+        if small(&c) {
             // Nothing worth keeping: the claim stands on the state it was made on.
             solver.x = before;
             solver.prev = prev;
-            if c.step > 0.0 {
-                report.error_estimate_cm = report.error_estimate_cm.max(c.largest_move_cm / CONFIRM_SHARE);
-            }
+            report.error_estimate_cm = report.error_estimate_cm.max(c.largest_move_cm / CONFIRM_SHARE);
             return true;
         }
         report.converged = false;
