@@ -267,6 +267,16 @@ fn window_frames(g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::W
             painter.paint(&h.ctx, h.output());
         })
     });
+    // The same without the viewport's image (its copy into the pass): what the panels, their text
+    // and the clear cost.
+    painter.skip_images = true;
+    g.bench_function("window_frame_still/ui_and_paint_without_the_image", |b| {
+        b.iter(|| {
+            h.step();
+            painter.paint(&h.ctx, h.output());
+        })
+    });
+    painter.skip_images = false;
 }
 
 /// Paints egui's output into a window-sized texture with the app's own egui renderer and waits
@@ -275,6 +285,8 @@ struct WindowPainter {
     state: egui_wgpu::RenderState,
     view: wgpu::TextureView,
     size: [u32; 2],
+    /// Leaves out the viewport's image (its paint callback, and any shape that draws a user texture).
+    skip_images: bool,
 }
 
 impl WindowPainter {
@@ -297,12 +309,19 @@ impl WindowPainter {
             state: state.clone(),
             view: texture.create_view(&wgpu::TextureViewDescriptor::default()),
             size: [width, height],
+            skip_images: false,
         }
     }
 
     fn paint(&mut self, ctx: &egui::Context, output: &egui::FullOutput) {
         let ppp = ctx.pixels_per_point();
-        let jobs = ctx.tessellate(output.shapes.clone(), ppp);
+        let mut jobs = ctx.tessellate(output.shapes.clone(), ppp);
+        if self.skip_images {
+            jobs.retain(|j| match &j.primitive {
+                egui::epaint::Primitive::Mesh(m) => !matches!(m.texture_id, egui::TextureId::User(_)),
+                egui::epaint::Primitive::Callback(_) => false,
+            });
+        }
         let screen = egui_wgpu::ScreenDescriptor {
             size_in_pixels: self.size,
             pixels_per_point: ppp,

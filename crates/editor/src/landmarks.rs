@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use egui::{Sense, Vec2};
+use egui::Sense;
 use face::Mesh;
 use glam::{UVec2, Vec3};
 use tension_render::{Bounds, Camera, Layer, MeshInput, PointInput, RenderConfig, RenderError, Renderer, Scene, Style};
@@ -72,7 +72,7 @@ pub struct LandmarkPlacer {
     /// The vertex ids placed so far, in order.
     pub placed: Vec<u32>,
     renderer: Renderer,
-    texture: Option<egui::TextureId>,
+    blit: Option<crate::viewport::Blit>,
     drawn: Option<(UVec2, usize)>,
     bounds: Bounds,
 }
@@ -97,7 +97,7 @@ impl LandmarkPlacer {
             mesh_path,
             placed: Vec::new(),
             renderer,
-            texture: None,
+            blit: None,
             drawn: None,
             bounds,
         })
@@ -185,8 +185,7 @@ impl LandmarkPlacer {
     ) -> Result<egui::Response, RenderError> {
         let (_, ppp, size) = crate::viewport::image_size(ui);
         if self.drawn != Some((size, self.placed.len())) {
-            let resized = self.renderer.size() != size;
-            if resized {
+            if self.renderer.size() != size {
                 self.renderer.resize(size.x, size.y)?;
             }
             let marks: Vec<Vec3> = self.placed.iter().map(|&v| self.mesh.positions[v as usize]).collect();
@@ -200,14 +199,17 @@ impl LandmarkPlacer {
                 scene.overlays.landmarks = true;
             }
             self.renderer.render_to_texture(&scene, &self.camera(), Style::Shaded)?;
-            crate::viewport::show_texture(render_state, self.renderer.texture_view(), &mut self.texture, resized);
             self.drawn = Some((size, self.placed.len()));
         }
-        let Some(id) = self.texture else {
-            return Ok(ui.label("no image"));
-        };
-        let image = egui::Image::new((id, Vec2::new(size.x as f32 / ppp, size.y as f32 / ppp))).sense(Sense::click());
-        let response = ui.add(image);
+        let response = crate::viewport::show_image(
+            ui,
+            render_state,
+            &mut self.blit,
+            self.renderer.texture_view(),
+            size,
+            ppp,
+            Sense::click(),
+        );
         response.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Image, true, "Landmark view"));
         if response.clicked()
             && let Some(p) = response.interact_pointer_pos()

@@ -1,5 +1,11 @@
 //! The 3D view: the face drawn by `tension-render` into a texture on egui's own wgpu device (no
-//! read-back to the CPU), shown as an egui image; orbit, pan and zoom with the mouse.
+//! read-back to the CPU), copied into egui's render pass by a paint callback; orbit, pan and zoom
+//! with the mouse.
+//!
+//! The copy is a paint callback rather than an egui image because egui draws an image as a
+//! filtered, dithered, alpha-blended textured quad: on a software rasterizer (lavapipe) that cost
+//! 17.5 ms of a 28 ms window frame at 1280 x 800 (`benches/editor.rs`). The callback loads one
+//! texel a pixel and stores it unblended.
 
 use egui::{Sense, Vec2};
 use face::Face;
@@ -135,35 +141,194 @@ pub(crate) fn image_size(ui: &egui::Ui) -> (Vec2, f32, UVec2) {
     (avail, ppp, size)
 }
 
-/// Hands the renderer's texture `view` to egui: registers it the first time (into `texture`),
-/// points egui at the new one after a resize, and otherwise leaves it (egui reads the same
-/// texture, drawn again in place).
-pub(crate) fn show_texture(
+/// Shows the image in `view` (drawn at `size` pixels, `pixels_per_point` to a point) in `ui`,
+/// copied into egui's pass by `blit` (made on first use); the response senses `sense`.
+pub(crate) fn show_image(
+    ui: &mut egui::Ui,
     render_state: &egui_wgpu::RenderState,
+    blit: &mut Option<Blit>,
     view: &wgpu::TextureView,
-    texture: &mut Option<egui::TextureId>,
-    resized: bool,
-) {
-    let mut egui_renderer = render_state.renderer.write();
-    match *texture {
-        Some(id) if resized => egui_renderer.update_egui_texture_from_wgpu_texture(
-            &render_state.device,
-            view,
-            wgpu::FilterMode::Linear,
-            id,
-        ),
-        Some(_) => {}
-        None => {
-            *texture =
-                Some(egui_renderer.register_native_texture(&render_state.device, view, wgpu::FilterMode::Linear));
+    size: UVec2,
+    pixels_per_point: f32,
+    sense: Sense,
+) -> egui::Response {
+    let points = Vec2::new(size.x as f32, size.y as f32) / pixels_per_point;
+    let (rect, response) = ui.allocate_exact_size(points, sense);
+    let blit = blit.get_or_insert_with(|| Blit::new(&render_state.device, render_state.target_format));
+    ui.painter()
+        .add(blit.callback(&render_state.device, view, rect, pixels_per_point));
+    response
+}
+
+/// The pipeline that copies a viewport's image into egui's pass (`shaders/blit.wgsl`), for
+/// egui's target format, one sample a pixel and no depth (as eframe and egui_kittest draw), and
+/// the bind group of the image it copies now.
+pub(crate) struct Blit {
+    pipeline: wgpu::RenderPipeline,
+    layout: wgpu::BindGroupLayout,
+    place: wgpu::Buffer,
+    bound: Option<(wgpu::TextureView, wgpu::BindGroup)>,
+}
+
+impl Blit {
+    fn new(device: &wgpu::Device, target: wgpu::TextureFormat) -> Blit {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("viewport blit"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shaders/blit.wgsl").into()),
+        });
+        let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("viewport blit"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("viewport blit"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("viewport blit"),
+            layout: Some(&pipeline_layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[],
+            },
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(if target.is_srgb() { "fs_linear" } else { "fs_display" }),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: target,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        let place = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("viewport blit place"),
+            size: 16,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        Blit {
+            pipeline,
+            layout,
+            place,
+            bound: None,
         }
+    }
+
+    /// The paint callback that copies `view` with its top-left corner at `rect.min`.
+    fn callback(
+        &mut self,
+        device: &wgpu::Device,
+        view: &wgpu::TextureView,
+        rect: egui::Rect,
+        pixels_per_point: f32,
+    ) -> egui::epaint::PaintCallback {
+        if self.bound.as_ref().is_none_or(|(v, _)| v != view) {
+            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("viewport blit"),
+                layout: &self.layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: self.place.as_entire_binding(),
+                    },
+                ],
+            });
+            self.bound = Some((view.clone(), group));
+        }
+        let group = self.bound.as_ref().map(|(_, g)| g.clone()).expect("bound above");
+        // egui rounds the callback's viewport the same way (`ViewportInPixels::from_points`).
+        let origin = [
+            (rect.min.x * pixels_per_point).round(),
+            (rect.min.y * pixels_per_point).round(),
+        ];
+        egui_wgpu::Callback::new_paint_callback(
+            rect,
+            BlitCallback {
+                pipeline: self.pipeline.clone(),
+                group,
+                place: self.place.clone(),
+                origin,
+            },
+        )
     }
 }
 
-/// The viewport's renderer, its texture in egui and the camera controls.
+/// One frame's copy of the viewport's image (see [`Blit`]).
+struct BlitCallback {
+    pipeline: wgpu::RenderPipeline,
+    group: wgpu::BindGroup,
+    place: wgpu::Buffer,
+    origin: [f32; 2],
+}
+
+impl egui_wgpu::CallbackTrait for BlitCallback {
+    fn prepare(
+        &self,
+        _device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _screen: &egui_wgpu::ScreenDescriptor,
+        _encoder: &mut wgpu::CommandEncoder,
+        _resources: &mut egui_wgpu::CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        let bytes: Vec<u8> = [self.origin[0], self.origin[1], 0.0, 0.0]
+            .iter()
+            .flat_map(|v| v.to_le_bytes())
+            .collect();
+        queue.write_buffer(&self.place, 0, &bytes);
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::epaint::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        _resources: &egui_wgpu::CallbackResources,
+    ) {
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.group, &[]);
+        pass.draw(0..3, 0..1);
+    }
+}
+
+/// The viewport's renderer, its copy into egui's pass and the camera controls.
 pub struct Viewport {
     renderer: FaceRenderer,
-    texture: Option<egui::TextureId>,
+    blit: Option<Blit>,
     /// The view preset the orbit starts from.
     pub view: View,
     /// How the face is drawn.
@@ -218,7 +383,7 @@ impl Viewport {
         let renderer = FaceRenderer::with_device(face, assets, config, device.clone(), queue.clone())?;
         Ok(Viewport {
             renderer,
-            texture: None,
+            blit: None,
             view: View::Front,
             style: FaceStyle::Shaded,
             orbit: Orbit::default(),
@@ -329,23 +494,24 @@ impl Viewport {
             pose: pose_id,
         };
         if self.drawn.as_ref() != Some(&key) {
-            let resized = self.renderer.size() != size;
-            if resized {
+            if self.renderer.size() != size {
                 self.renderer.resize(size.x, size.y)?;
             }
             self.renderer.skin_colors = self.heat_colors(pose, rest);
             let camera = self.camera();
             self.renderer.render_pose_to_texture(pose, &camera, self.style)?;
-            show_texture(render_state, self.renderer.texture_view(), &mut self.texture, resized);
             self.drawn = Some(key);
             self.frames_drawn += 1;
         }
-        let Some(id) = self.texture else {
-            return Ok(ui.label("no image"));
-        };
-        let image =
-            egui::Image::new((id, Vec2::new(size.x as f32 / ppp, size.y as f32 / ppp))).sense(Sense::click_and_drag());
-        let response = ui.add(image);
+        let response = show_image(
+            ui,
+            render_state,
+            &mut self.blit,
+            self.renderer.texture_view(),
+            size,
+            ppp,
+            Sense::click_and_drag(),
+        );
         response.widget_info(|| egui::WidgetInfo::labeled(egui::accesskit::Role::Image, true, "Viewport"));
         if response.dragged() && !self.picking {
             let pan = response.dragged_by(egui::PointerButton::Secondary) || ui.input(|i| i.modifiers.shift);
