@@ -116,6 +116,8 @@ pub struct EditorApp {
     /// The export under way.
     export: Option<ExportJob>,
     last_sweeps: u32,
+    /// Which solver poses the face, and why (from the solver thread).
+    solver: String,
     confirm_discard: Option<Prompt>,
     screenshot: Option<PathBuf>,
     idle_frames: u32,
@@ -346,6 +348,7 @@ impl EditorApp {
             export_form: None,
             export: None,
             last_sweeps: 0,
+            solver: String::new(),
             confirm_discard: None,
             screenshot: None,
             idle_frames: 0,
@@ -419,7 +422,8 @@ impl EditorApp {
     pub fn poll(&mut self) {
         for u in self.poser.poll() {
             match u {
-                Update::Rigged { face, .. } => {
+                Update::Rigged { face, solver, .. } => {
+                    self.solver = solver;
                     self.rest = face.skin_positions();
                     self.rest_landmarks = face.landmark_positions();
                     if self.viewport.is_none()
@@ -2028,12 +2032,16 @@ impl eframe::App for EditorApp {
                 return;
             }
             self.view_bar(ui);
-            let status = if self.busy() {
-                "solving…".to_string()
-            } else {
-                format!("solved ({} sweeps in the last increment)", self.last_sweeps)
+            let on = match self.face.as_ref().map(|f| f.solver().config().backend) {
+                Some(tension_core::Backend::Gpu) => "the GPU",
+                _ => "the CPU",
             };
-            ui.label(status);
+            let status = if self.busy() {
+                format!("solving on {on}…")
+            } else {
+                format!("solved on {on} ({} sweeps in the last increment)", self.last_sweeps)
+            };
+            ui.label(status).on_hover_text(&self.solver);
             let mut picked = None;
             match (&mut self.viewport, &self.pose, &self.render_state) {
                 (Some(v), Some(pose), Some(rs)) => {

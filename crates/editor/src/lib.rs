@@ -2,8 +2,9 @@
 //!
 //! A library with a thin binary (`cargo run --release --bin editor`), so the app embeds and its
 //! tests drive it through egui's accessibility tree. The face is solved on its own thread
-//! ([`poser`]) by the CPU reference solver and drawn by `tension-render` straight into a texture on
-//! egui's wgpu device ([`viewport`]); the project (head, layout, AU table, pose, timeline) is one
+//! ([`poser`]), by the GPU solver on a hardware adapter and the parallel CPU one otherwise, and drawn
+//! by `tension-render` into a texture on egui's wgpu device, copied into egui's pass by a paint
+//! callback ([`viewport`]); the project (head, layout, AU table, pose, timeline) is one
 //! JSON file ([`project`]) whose layout and table are what `animate --layout --table` reads.
 
 pub mod app;

@@ -10,6 +10,7 @@ use face::rig::{MuscleLayout, RigConfig, RigInput};
 use face::{Face, GeneratedHead, Landmarks68, Mesh};
 use face_render::{FaceAssets, FacePose};
 use facs::{MuscleStatus, MuscleTable, RigidStatus};
+use tension_core::{Backend, BackendChoice};
 
 /// The head being edited, with what rigging it needs.
 #[derive(Clone, Debug)]
@@ -30,11 +31,20 @@ pub enum HeadSource {
 impl HeadSource {
     /// Rigs the head with `layout` (the default rig settings and solver) and sets `table`.
     pub fn rig(&self, layout: &MuscleLayout, table: &MuscleTable) -> Result<Face, face::RigError> {
+        self.rig_on(layout, table, Backend::Parallel)
+    }
+
+    /// The same, solved on `backend` (the poser's thread uses the GPU on a hardware adapter).
+    pub fn rig_on(&self, layout: &MuscleLayout, table: &MuscleTable, backend: Backend) -> Result<Face, face::RigError> {
         let input = match self {
             HeadSource::Generated(head) => RigInput::generated(head),
             HeadSource::Imported { mesh, landmarks, .. } => RigInput::new(mesh, landmarks),
         };
-        let mut face = Face::new(input, layout, &RigConfig::default(), Face::default_solver_config())?;
+        let solver = tension_core::SolverConfig {
+            backend,
+            ..Face::default_solver_config()
+        };
+        let mut face = Face::new(input, layout, &RigConfig::default(), solver)?;
         face.set_table(table.clone());
         Ok(face)
     }
@@ -92,6 +102,8 @@ pub enum Update {
         id: u64,
         /// The rigged face, neutral.
         face: Box<Face>,
+        /// Which solver poses it, and why ("the GPU solver", or the CPU's with the reason).
+        solver: String,
     },
     /// One increment of a pose was solved (every increment is a valid frame).
     Frame {
@@ -129,13 +141,21 @@ pub struct Poser {
 
 impl Poser {
     /// Starts the thread for `head`, rigged with `layout` and `table`; the first update is
-    /// [`Update::Rigged`] (or [`Update::Failed`]).
+    /// [`Update::Rigged`] (or [`Update::Failed`]). It solves on the GPU on a hardware adapter and
+    /// on the CPU otherwise (tension-core's [`BackendChoice::Auto`]: a software adapter's compute
+    /// is slower than the CPU sweep).
     pub fn start(head: HeadSource, layout: MuscleLayout, table: MuscleTable) -> Poser {
+        Poser::start_on(head, layout, table, BackendChoice::Auto)
+    }
+
+    /// The same on the solver `choice` (a GPU asked for and not found falls back to the CPU,
+    /// saying so in [`Update::Rigged`]).
+    pub fn start_on(head: HeadSource, layout: MuscleLayout, table: MuscleTable, choice: BackendChoice) -> Poser {
         let (tx, requests) = channel();
         let (updates, rx) = channel();
         let thread = std::thread::Builder::new()
             .name("tension-editor solver".into())
-            .spawn(move || solver_thread(head, requests, updates))
+            .spawn(move || solver_thread(head, choice, requests, updates))
             .ok();
         let mut poser = Poser {
             tx: Some(tx),
@@ -220,7 +240,17 @@ impl Drop for Poser {
     }
 }
 
-fn solver_thread(head: HeadSource, requests: Receiver<Request>, updates: Sender<Update>) {
+/// The backend for `choice` and how to say it.
+fn solver_backend(choice: BackendChoice) -> (Backend, String) {
+    match choice.resolve() {
+        Ok((Backend::Gpu, _)) => (Backend::Gpu, "the GPU solver".into()),
+        Ok((backend, notice)) => (backend, notice.unwrap_or_else(|| "using the CPU solver".into())),
+        Err(e) => (Backend::Parallel, format!("using the CPU solver: {e}")),
+    }
+}
+
+fn solver_thread(head: HeadSource, choice: BackendChoice, requests: Receiver<Request>, updates: Sender<Update>) {
+    let (mut backend, mut solver) = solver_backend(choice);
     let mut face: Option<Face> = None;
     let mut queue: Vec<Request> = Vec::new();
     loop {
@@ -269,11 +299,20 @@ fn solver_thread(head: HeadSource, requests: Receiver<Request>, updates: Sender<
                 muscles,
                 rigid,
                 ..
-            } => match head.rig(&layout, &table) {
+            } => match head.rig_on(&layout, &table, backend).or_else(|e| {
+                if backend == Backend::Parallel {
+                    return Err(e);
+                }
+                // A GPU that cannot take this rig: the CPU can.
+                solver = format!("using the CPU solver: the GPU solver could not rig the head ({e})");
+                backend = Backend::Parallel;
+                head.rig_on(&layout, &table, backend)
+            }) {
                 Ok(f) => {
                     let _ = updates.send(Update::Rigged {
                         id,
                         face: Box::new(f.clone()),
+                        solver: solver.clone(),
                     });
                     face = Some(f);
                     if queue.is_empty() {
