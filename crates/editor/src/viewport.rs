@@ -253,24 +253,27 @@ impl Blit {
         rect: egui::Rect,
         pixels_per_point: f32,
     ) -> egui::epaint::PaintCallback {
-        if self.bound.as_ref().is_none_or(|(v, _)| v != view) {
-            let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("viewport blit"),
-                layout: &self.layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::TextureView(view),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: self.place.as_entire_binding(),
-                    },
-                ],
-            });
-            self.bound = Some((view.clone(), group));
-        }
-        let group = self.bound.as_ref().map(|(_, g)| g.clone()).expect("bound above");
+        let group = match &self.bound {
+            Some((v, group)) if v == view => group.clone(),
+            _ => {
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("viewport blit"),
+                    layout: &self.layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: wgpu::BindingResource::TextureView(view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: self.place.as_entire_binding(),
+                        },
+                    ],
+                });
+                self.bound = Some((view.clone(), group.clone()));
+                group
+            }
+        };
         // egui rounds the callback's viewport the same way (`ViewportInPixels::from_points`).
         let origin = [
             (rect.min.x * pixels_per_point).round(),
