@@ -208,11 +208,17 @@ pub fn worst_edge(rest: &[Vec3], deformed: &[Vec3], adjacency: &Adjacency, regio
     worst
 }
 
-/// The eye gap of the [right, left] eye: mean of the upper lid landmarks (37, 38 / 43, 44) to the
-/// mean of the lower ones (41, 40 / 47, 46), cm.
+/// The eye gap of the [right, left] eye: its palpebral fissure's height, the mean of the upper
+/// lid landmarks (37, 38 / 43, 44) to the mean of the lower ones (41, 40 / 47, 46) across the line
+/// of the eye's corners (36-39 / 42-45), cm. The part along that line is left out, as a fissure's
+/// height is measured: a lower lid that slides towards the nose as the eye closes (a blink's lower
+/// lid moves mostly nasally) does not open the eye.
 pub fn eye_gaps(landmarks: &[Vec3; 68]) -> [f32; 2] {
-    let gap =
-        |o: usize| ((landmarks[37 + o] + landmarks[38 + o]) - (landmarks[40 + o] + landmarks[41 + o])).length() * 0.5;
+    let gap = |o: usize| {
+        let d = ((landmarks[37 + o] + landmarks[38 + o]) - (landmarks[40 + o] + landmarks[41 + o])) * 0.5;
+        let along = (landmarks[39 + o] - landmarks[36 + o]).normalize_or_zero();
+        (d - along * d.dot(along)).length()
+    };
     [gap(0), gap(6)]
 }
 

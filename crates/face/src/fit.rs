@@ -41,6 +41,10 @@ pub struct FitOptions {
     pub max_roughness: f32,
     /// Most solver sweeps a pose may take, as a multiple of what it took with the starting layout:
     /// a layout that moves the skin further in many more sweeps is a slower face to pose live.
+    /// 1.75: with toned muscles a better placement can cost half as many sweeps again (12E on the
+    /// 2,000-vertex default head: 180 sweeps with the zygomaticus misplaced, 280 in its place), and
+    /// what the bound is for is the several-fold slower layout (the platysma step that took 2,348
+    /// sweeps for 308).
     pub max_sweeps_ratio: f32,
 }
 
@@ -54,7 +58,7 @@ impl Default for FitOptions {
             bilateral_only: true,
             max_folded_pct: 0.2,
             max_roughness: 0.1,
-            max_sweeps_ratio: 1.3,
+            max_sweeps_ratio: 1.75,
         }
     }
 }

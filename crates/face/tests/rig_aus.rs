@@ -70,9 +70,9 @@ impl Posed {
         assert!(n > 0, "no skin near {centre}");
         sum / n as f32
     }
+    /// The palpebral fissure's height, as the fidelity tool measures it.
     fn fissure(lm: &[Vec3; 68], right: bool) -> f32 {
-        let o = if right { 0 } else { 6 };
-        ((lm[37 + o] + lm[38 + o]) * 0.5 - (lm[40 + o] + lm[41 + o]) * 0.5).length()
+        face::fidelity::eye_gaps(lm)[usize::from(!right)]
     }
 }
 

@@ -45,6 +45,14 @@ pub enum NetError {
         /// What is wrong.
         why: &'static str,
     },
+    /// A law that cannot follow a muscle's activation ([`crate::NetBuilder::tone_law`]).
+    #[error("spring law {law} cannot follow an activation: {why}")]
+    InvalidTone {
+        /// Law index.
+        law: usize,
+        /// What is wrong.
+        why: String,
+    },
     /// A muscle or fiber that cannot work as given.
     #[error("muscle {muscle} ({name}): {why}")]
     InvalidMuscle {

@@ -46,7 +46,7 @@ pub mod synthetic;
 pub use error::{GpuError, NetError, SolveError};
 pub use increments::{Increment, IncrementPolicy, Increments, StatusChange};
 pub use muscle::{Fiber, Muscle, MuscleKind, fiber_pull, fiber_stiffness};
-pub use net::{FloorRecord, LawId, NO_FLOOR, NetBuilder, PointKind, SLICE, TensionNet};
+pub use net::{FloorRecord, LawId, NO_FLOOR, NetBuilder, PointKind, SLICE, TensionNet, TonedLaw};
 pub use rigid::{Glide, Hinge, MAX_GLIDE_TURN_RAD, RigidBody};
 #[cfg(feature = "gpu")]
 pub use solver::gpu::{DEFAULT_SWEEPS_PER_READBACK, GpuSolver};

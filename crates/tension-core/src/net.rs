@@ -66,6 +66,31 @@ pub struct NetBuilder {
     floors: Vec<(u32, u32, Vec3)>,
     bodies: Vec<RigidBody>,
     muscles: Vec<(Muscle, u32)>,
+    toned: Vec<TonedLaw>,
+}
+
+/// A spring law whose stiffness follows a muscle's activation (see [`NetBuilder::tone_law`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TonedLaw {
+    /// The law.
+    pub law: u32,
+    /// The muscle whose activation sets it.
+    pub muscle: u32,
+    /// The law at full activation.
+    pub active: SpringLaw,
+    /// The share of the active stiffness it keeps when the muscle is relaxed, in (0, 1].
+    pub relaxed_share: f32,
+}
+
+impl TonedLaw {
+    /// The law at `activation` (in [0, 1]): the stiffness `k (r + (1 - r) a)`, the rest unchanged.
+    pub fn at(&self, activation: f32) -> SpringLaw {
+        let r = self.relaxed_share;
+        SpringLaw {
+            stiffness: self.active.stiffness * (r + (1.0 - r) * activation.clamp(0.0, 1.0)),
+            ..self.active
+        }
+    }
 }
 
 impl Default for NetBuilder {
@@ -78,6 +103,7 @@ impl Default for NetBuilder {
             floors: Vec::new(),
             bodies: Vec::new(),
             muscles: Vec::new(),
+            toned: Vec::new(),
         }
     }
 }
@@ -136,6 +162,53 @@ impl NetBuilder {
         law.validate(self.laws.len())?;
         self.laws.push(law);
         Ok(LawId((self.laws.len() - 1) as u32))
+    }
+
+    /// Makes law `law`'s stiffness follow muscle `muscle`'s activation: an active muscle is stiff, a
+    /// relaxed one soft. At activation `a` the law's stiffness is `k (r + (1 - r) a)` with `k` its
+    /// stiffness as added and `r = relaxed_share` (in (0, 1]); the solver sets it whenever the
+    /// activation changes, so a relaxed muscle's heads do not tie the skin they reach into one piece.
+    /// The law must have no shape stiffness and belong to no other muscle; the net starts relaxed.
+    pub fn tone_law(&mut self, law: LawId, muscle: u32, relaxed_share: f32) -> Result<(), NetError> {
+        let bad = |why: String| NetError::InvalidTone {
+            law: law.0 as usize,
+            why,
+        };
+        let active = *self
+            .laws
+            .get(law.0 as usize)
+            .filter(|_| law.0 != 0)
+            .ok_or_else(|| bad(format!("no such law (the net has {})", self.laws.len())))?;
+        if muscle as usize >= self.muscles.len() {
+            return Err(NetError::UnknownId {
+                what: "muscle",
+                index: muscle as usize,
+                count: self.muscles.len(),
+            });
+        }
+        if !(relaxed_share > 0.0 && relaxed_share <= 1.0) {
+            return Err(bad(format!("relaxed share must be in (0, 1], got {relaxed_share}")));
+        }
+        if active.shape != 0.0 {
+            return Err(bad("a law with a shape stiffness cannot follow an activation".into()));
+        }
+        if let Some(t) = self.toned.iter().find(|t| t.law == law.0) {
+            return Err(bad(format!("already follows muscle {}", t.muscle)));
+        }
+        let toned = TonedLaw {
+            law: law.0,
+            muscle,
+            active,
+            relaxed_share,
+        };
+        self.laws[law.0 as usize] = toned.at(0.0);
+        self.toned.push(toned);
+        Ok(())
+    }
+
+    /// A law added earlier.
+    pub fn law(&self, law: LawId) -> Option<SpringLaw> {
+        self.laws.get(law.0 as usize).copied()
     }
 
     fn check_point(&self, what: &'static str, index: u32) -> Result<(), NetError> {
@@ -466,6 +539,7 @@ impl NetBuilder {
             mean_rest_len,
             arc_count: self.arcs.len(),
             preload,
+            toned: self.toned,
         })
     }
 }
@@ -490,6 +564,8 @@ pub struct TensionNet {
     pub(crate) arc_count: usize,
     /// Per point, the shape arcs' rest force `sum_j s (X_i - X_j)` (empty when no law has a shape stiffness).
     pub(crate) preload: Vec<[f32; 4]>,
+    /// Laws whose stiffness follows a muscle's activation ([`NetBuilder::tone_law`]).
+    pub(crate) toned: Vec<TonedLaw>,
 }
 
 impl TensionNet {
@@ -552,6 +628,11 @@ impl TensionNet {
     /// The rigid bodies at rest.
     pub fn bodies(&self) -> &[RigidBody] {
         &self.bodies
+    }
+    /// The laws whose stiffness follows a muscle's activation ([`NetBuilder::tone_law`]), with their
+    /// stiffness at full activation; [`TensionNet::laws`] holds them relaxed.
+    pub fn toned_laws(&self) -> &[TonedLaw] {
+        &self.toned
     }
     /// The muscles.
     pub fn muscles(&self) -> &[Muscle] {

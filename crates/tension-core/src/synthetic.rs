@@ -32,6 +32,9 @@ pub struct SheetSpec {
     pub pre_stretch: f32,
     /// Whether to add a linear muscle at the centre.
     pub muscle: bool,
+    /// The share of its head arcs' stiffness the muscle keeps when relaxed
+    /// ([`crate::NetBuilder::tone_law`]); `None`: its heads are skin arcs, as stiff at any activation.
+    pub muscle_relaxed_share: Option<f32>,
 }
 
 impl SheetSpec {
@@ -47,6 +50,7 @@ impl SheetSpec {
             tissue: SpringLaw::new(0.05, 3.0, 0.5),
             pre_stretch: 1.0,
             muscle: true,
+            muscle_relaxed_share: None,
         }
     }
     /// A spec with about `points` points in all (skin and bone), square.
@@ -158,6 +162,13 @@ pub fn sheet(spec: &SheetSpec) -> Result<Sheet, NetError> {
             .map(|&(x, y)| idx(x, y))
             .collect();
         let anchor = bone_start + idx((cx + nx / 4).min(nx - 1), cy);
+        let head_law = match spec.muscle_relaxed_share {
+            Some(_) => b.add_law(SpringLaw {
+                shape: 0.0,
+                ..spec.skin
+            })?,
+            None => skin_law,
+        };
         let m = b.add_muscle(
             Muscle {
                 name: "synthetic".into(),
@@ -169,8 +180,11 @@ pub fn sheet(spec: &SheetSpec) -> Result<Sheet, NetError> {
                     heads,
                 }],
             },
-            skin_law,
+            head_law,
         )?;
+        if let Some(share) = spec.muscle_relaxed_share {
+            b.tone_law(head_law, m, share)?;
+        }
         b.set_floor(mp, bone_start + idx(cx, cy), Vec3::Z)?;
         muscle = Some(m);
     }

@@ -505,3 +505,47 @@ fn backend_choice_resolves_to_the_gpu_or_falls_back_with_a_notice() {
     );
     assert!(matches!(s.solve(), Err(SolveError::Gpu(GpuError::NoAdapter { .. }))));
 }
+
+#[test]
+fn laws_that_follow_an_activation_follow_it_on_the_gpu_too() {
+    let Some(gpu) = gpu() else { return };
+    let mut spec = SheetSpec::new(21, 15);
+    spec.muscle_relaxed_share = Some(0.05);
+    let sh = sheet(&spec).unwrap();
+    let muscle = sh.muscle.expect("the sheet's muscle");
+    let config = SolverConfig {
+        tolerance: 1.0e-6,
+        ..SolverConfig::default()
+    };
+    let mut cpu = solver(&sh.net, config, Backend::Reference, &gpu);
+    let mut g = solver(&sh.net, config, Backend::Gpu, &gpu);
+    // A push on one of the muscle's heads, away from the muscle point along its arc, which the
+    // muscle's head arcs resist as stiffly as its activation makes them.
+    let (cx, cy) = (spec.nx / 2, spec.ny / 2);
+    let head = sh.skin(cx - 1, cy);
+    let mut states = Vec::new();
+    for activation in [1.0, 0.0, 0.6] {
+        for s in [&mut cpu, &mut g] {
+            s.set_external_force(head, Vec3::new(-0.3, 0.0, 0.0)).unwrap();
+            s.set_activation(muscle, activation).unwrap();
+            assert!(s.solve().unwrap().converged);
+        }
+        let d = max_diff(&cpu, &g);
+        assert!(
+            d <= CONVERGED_TOL,
+            "activation {activation}: GPU {d} mean arcs from the reference"
+        );
+        states.push(g.positions().to_vec());
+    }
+    // The laws made a difference the GPU had to follow: relaxed, the muscle's heads sit elsewhere.
+    let apart = states[0]
+        .iter()
+        .zip(&states[1])
+        .map(|(p, q)| (Vec3::from_slice(p) - Vec3::from_slice(q)).length())
+        .fold(0.0f32, f32::max)
+        / sh.net.mean_rest_len();
+    assert!(
+        apart > 5.0 * CONVERGED_TOL,
+        "active and relaxed states {apart} mean arcs apart"
+    );
+}

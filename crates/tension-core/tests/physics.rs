@@ -1076,3 +1076,102 @@ fn a_coarse_correction_takes_out_the_smooth_error_that_the_sweeps_leave() {
     let diff = farthest(reference.positions(), coarse.positions());
     assert!(diff < 1.0e-4 * l, "reference and parallel differ by {diff} cm");
 }
+
+/// bone - A - M - B - bone on a line: two skin points joined through a muscle point whose head
+/// arcs follow its activation (relaxed share 0.1), and a fiber of no force (only its stiffness
+/// changes). Returns the net, the head law, A and B.
+fn toned_chain() -> (TensionNet, LawId, u32, u32) {
+    let mut b = NetBuilder::new();
+    // Linear at the strains below: the limits far away, no softening in compression.
+    let bone_law = b.add_law(SpringLaw::new(1.0, 20.0, 1.0)).unwrap();
+    let head_law = b.add_law(SpringLaw::new(10.0, 20.0, 1.0)).unwrap();
+    let bone_a = b.add_point(Vec3::new(-1.0, 0.0, 0.0), PointKind::Bone).unwrap();
+    let a = b.add_point(Vec3::ZERO, PointKind::Skin).unwrap();
+    let m = b.add_point(Vec3::new(1.0, 0.0, 0.0), PointKind::Muscle).unwrap();
+    let bb = b.add_point(Vec3::new(2.0, 0.0, 0.0), PointKind::Skin).unwrap();
+    let bone_b = b.add_point(Vec3::new(3.0, 0.0, 0.0), PointKind::Bone).unwrap();
+    let anchor = b.add_point(Vec3::new(1.0, 5.0, 0.0), PointKind::Bone).unwrap();
+    b.add_arc(bone_a, a, bone_law).unwrap();
+    b.add_arc(bb, bone_b, bone_law).unwrap();
+    let muscle = Muscle {
+        name: "tie".into(),
+        kind: MuscleKind::Linear,
+        max_force: 0.0,
+        fibers: vec![Fiber {
+            muscle_point: m,
+            anchor,
+            heads: vec![a, bb],
+        }],
+    };
+    let id = b.add_muscle(muscle, head_law).unwrap();
+    b.tone_law(head_law, id, 0.1).unwrap();
+    (b.build().unwrap(), head_law, a, bb)
+}
+
+#[test]
+fn a_relaxed_muscle_ties_the_skin_it_reaches_less_than_an_active_one() {
+    let (net, head, a, bb) = toned_chain();
+    let k = |s: &Solver| s.net().laws()[head.0 as usize].stiffness;
+    let config = SolverConfig {
+        tolerance: 1.0e-7,
+        max_sweeps: 100_000,
+        ..SolverConfig::default()
+    };
+    let mut s = Solver::new(net, config);
+    assert!((k(&s) - 1.0).abs() < 1.0e-6, "relaxed: {}", k(&s));
+    s.set_activation(0, 0.5).unwrap();
+    assert!((k(&s) - 5.5).abs() < 1.0e-5, "half active: {}", k(&s));
+    // Pushing A along the line moves B through the muscle point: uB = f k_path / (k_b (k_b + k_path))
+    // with k_path the series of the two head arcs and B's bone arc (all linear at this strain).
+    let f = 1.0e-2;
+    let mut moved = Vec::new();
+    for (activation, k_head) in [(0.0f32, 1.0f32), (1.0, 10.0)] {
+        s.set_activation(0, activation).unwrap();
+        s.set_external_force(a, Vec3::new(f, 0.0, 0.0)).unwrap();
+        assert!(s.solve().unwrap().converged);
+        let k_path = 1.0 / (2.0 / k_head + 1.0);
+        let u_b = f * k_path / (1.0 + k_path);
+        let got = s.position(bb).x - 2.0;
+        assert!(
+            (got - u_b).abs() < 0.02 * u_b,
+            "activation {activation}: B moved {got}, analytic {u_b}"
+        );
+        moved.push(got);
+    }
+    assert!(moved[1] > 1.5 * moved[0], "the active muscle carries more: {moved:?}");
+}
+
+#[test]
+fn toning_a_law_is_checked() {
+    let mut b = NetBuilder::new();
+    let plain = b.add_law(SpringLaw::new(1.0, 1.5, 1.0)).unwrap();
+    let shaped = b.add_law(SpringLaw::new(1.0, 1.5, 1.0).with_shape(0.5)).unwrap();
+    assert!(matches!(b.tone_law(plain, 0, 0.5), Err(NetError::UnknownId { .. })));
+    let m = b.add_point(Vec3::ZERO, PointKind::Muscle).unwrap();
+    let h = b.add_point(Vec3::X, PointKind::Skin).unwrap();
+    let o = b.add_point(Vec3::Y, PointKind::Bone).unwrap();
+    let fiber = Fiber {
+        muscle_point: m,
+        anchor: o,
+        heads: vec![h],
+    };
+    let id = b
+        .add_muscle(
+            Muscle {
+                name: "m".into(),
+                kind: MuscleKind::Linear,
+                max_force: 1.0,
+                fibers: vec![fiber],
+            },
+            plain,
+        )
+        .unwrap();
+    for bad in [0.0, -0.1, 1.5, f32::NAN] {
+        let e = b.tone_law(plain, id, bad).unwrap_err();
+        assert!(e.to_string().contains("relaxed share"), "{e}");
+    }
+    assert!(b.tone_law(shaped, id, 0.5).unwrap_err().to_string().contains("shape"));
+    assert!(b.tone_law(LawId(0), id, 0.5).is_err(), "the null law");
+    b.tone_law(plain, id, 0.5).unwrap();
+    assert!(b.tone_law(plain, id, 0.5).unwrap_err().to_string().contains("already"));
+}

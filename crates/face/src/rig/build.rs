@@ -75,6 +75,11 @@ pub struct RigConfig {
     pub midline_band_cm: f32,
     /// How far past the midline a paired muscle's heads reach, as a share of the band (0: none).
     pub midline_reach: f32,
+    /// The share of its heads' stiffness a relaxed muscle keeps (1: as stiff as when it pulls). A
+    /// muscle stiffens as it contracts; a relaxed one is soft, so its muscle points do not tie the
+    /// skin its heads reach into one piece while another muscle moves that skin. Between, the
+    /// stiffness follows the activation linearly ([`tension_core::NetBuilder::tone_law`]).
+    pub relaxed_head_share: f32,
 }
 
 impl Default for RigConfig {
@@ -82,7 +87,7 @@ impl Default for RigConfig {
         Self {
             skin: SpringLaw::new(0.5, 1.6, 0.35).with_shape(1.0),
             bending: SpringLaw::new(0.3, 1.6, 1.0),
-            lid_skin: SpringLaw::new(0.25, 2.5, 0.1).with_shape(8.0),
+            lid_skin: SpringLaw::new(0.25, 2.5, 0.1).with_shape(5.0),
             muscle_head: SpringLaw::new(30.0, 1.5, 0.3),
             tissue_shear: 0.5,
             tissue_normal: 6.0,
@@ -98,6 +103,7 @@ impl Default for RigConfig {
             tissue_min_thickness: 0.8,
             midline_band_cm: MIDLINE_BAND_CM,
             midline_reach: MIDLINE_REACH,
+            relaxed_head_share: 0.5,
         }
     }
 }
@@ -128,6 +134,7 @@ impl RigConfig {
         "lid_shape",
         "midline_band",
         "midline_reach",
+        "relaxed_head_share",
     ];
 
     /// Sets one scalar parameter by name (see [`RigConfig::PARAMETERS`]); the value must be finite
@@ -160,10 +167,11 @@ impl RigConfig {
             "lid_shape" => self.lid_skin.shape = value,
             "midline_band" => self.midline_band_cm = value,
             "midline_reach" => self.midline_reach = value,
+            "relaxed_head_share" if value <= 1.0 => self.relaxed_head_share = value,
             "skin_limit" | "head_falloff" | "commissure_limit" => {
                 return Err(format!("{name} must be greater than 1, got {value}"));
             }
-            "skin_compression" => return Err(format!("{name} must be at most 1, got {value}")),
+            "skin_compression" | "relaxed_head_share" => return Err(format!("{name} must be at most 1, got {value}")),
             "tissue_min_thickness" => return Err(format!("{name} must be less than 1, got {value}")),
             _ => {
                 return Err(format!(
@@ -191,6 +199,9 @@ pub struct LidMargin {
     pub close_rad: f32,
     /// How far the vertex travels when the eye closes, cm.
     pub travel_cm: f32,
+    /// Its slide towards the nose at full closure, cm (lower margins; zero on the upper ones):
+    /// `lids.lower_nasal_cm` mid-lid, less towards the corners as the closing travel is.
+    pub nasal_cm: Vec3,
 }
 
 /// Where the pieces of a face are in its net.
@@ -672,9 +683,20 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         } else {
             format!("{}.{}", m.name(), if side == Side::Left { "left" } else { "right" })
         };
+        // A muscle whose stiffness follows its activation has laws of its own, binned over the
+        // stiffnesses its own heads ask for.
+        let own = if cfg.relaxed_head_share < 1.0 {
+            let ks: Vec<f32> = head_k.iter().flatten().copied().collect();
+            Some(LawBins::new(&mut b, &ks, HEAD_BINS, |k| {
+                SpringLaw::new(k, cfg.muscle_head.limit_stretch, cfg.muscle_head.compression)
+            })?)
+        } else {
+            None
+        };
+        let bins = own.as_ref().unwrap_or(&head_bins);
         let laws: Vec<Vec<LawId>> = head_k
             .iter()
-            .map(|ks| ks.iter().map(|&k| head_bins.law(k)).collect())
+            .map(|ks| ks.iter().map(|&k| bins.law(k)).collect())
             .collect();
         let id = b.add_muscle_with_head_laws(
             tension_core::Muscle {
@@ -685,6 +707,11 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             },
             &laws,
         )?;
+        if let Some(own) = &own {
+            for &law in &own.laws {
+                b.tone_law(law, id, cfg.relaxed_head_share)?;
+            }
+        }
         muscles.insert((m, side), id);
         let start = fibers_out.len() - count as usize;
         for f in &mut fibers_out[start..] {
@@ -735,6 +762,11 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         let t = &mut lid_travel_cm[m.eye][m.lower as usize];
         *t = t.max(m.travel_cm);
     }
+    // Towards the nose: from each eyeball centre towards the other's, level.
+    let nasal_dir = [0usize, 1].map(|e| {
+        let d = eye_centres[1 - e] - eye_centres[e];
+        Vec3::new(d.x, 0.0, d.z).normalize_or_zero()
+    });
     let mut lid_margins = Vec::with_capacity(margins.len());
     for (k, m) in margins.iter().enumerate() {
         let mut points = vec![m.vertex];
@@ -761,6 +793,11 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             body,
             close_rad: m.close_rad,
             travel_cm: m.travel_cm,
+            nasal_cm: if m.lower {
+                nasal_dir[m.eye] * (layout.lids.lower_nasal_cm * layout_scale * m.profile)
+            } else {
+                Vec3::ZERO
+            },
         });
     }
     let net = b.build()?;

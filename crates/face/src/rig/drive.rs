@@ -273,6 +273,13 @@ impl Face {
             for lid in self.map.lid_margins.iter().filter(|l| l.eye == e) {
                 let f = if lid.lower { lower } else { upper };
                 change.hinge_angles.push((lid.body, f * lid.close_rad));
+                // A closing lower lid slides towards the nose (the blink's pretarsal orbicularis
+                // pulls it towards the medial palpebral ligament).
+                if lid.nasal_cm != Vec3::ZERO {
+                    change
+                        .glides
+                        .push((lid.body, tension_core::Glide::translation(lid.nasal_cm * close)));
+                }
             }
         }
         change

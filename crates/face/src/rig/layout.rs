@@ -150,6 +150,10 @@ pub struct LidLayout {
     pub raise_cm: f32,
     /// How far the lower margin rises at full palpebral orbicularis (AU 7E), cm.
     pub tighten_cm: f32,
+    /// How far the lower margin slides towards the nose as the eye closes (AU 43/45 at full
+    /// closure, mid-lid), cm: a blink moves the lower lid mostly nasally, little up.
+    #[serde(default)]
+    pub lower_nasal_cm: f32,
 }
 
 /// A whole muscle layout file.
@@ -316,11 +320,13 @@ impl MuscleLayout {
         }
         if !(self.lids.raise_cm.is_finite()
             && self.lids.tighten_cm.is_finite()
+            && self.lids.lower_nasal_cm.is_finite()
             && (0.0..=MAX_LID_CM).contains(&self.lids.raise_cm)
-            && (0.0..=MAX_LID_CM).contains(&self.lids.tighten_cm))
+            && (0.0..=MAX_LID_CM).contains(&self.lids.tighten_cm)
+            && (0.0..=MAX_LID_CM).contains(&self.lids.lower_nasal_cm))
         {
             return Err(top(format!(
-                "lids.raise_cm and lids.tighten_cm must be in [0, {MAX_LID_CM}]"
+                "lids.raise_cm, lids.tighten_cm and lids.lower_nasal_cm must be in [0, {MAX_LID_CM}]"
             )));
         }
         for (i, m) in self.muscles.iter().enumerate() {

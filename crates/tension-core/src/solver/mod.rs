@@ -411,13 +411,23 @@ impl Solver {
             });
         }
         self.activations[muscle as usize] = activation;
+        self.tone_laws();
         Ok(())
+    }
+
+    /// Sets the laws that follow a muscle's activation ([`crate::NetBuilder::tone_law`]) to the
+    /// activations now.
+    fn tone_laws(&mut self) {
+        for t in &self.net.toned {
+            self.net.laws[t.law as usize] = t.at(self.activations[t.muscle as usize]);
+        }
     }
 
     /// Sets every muscle's activation at once; checked before anything changes.
     pub fn set_activations(&mut self, activations: &[f32]) -> Result<(), NetError> {
         self.check_activations(activations)?;
         self.activations.copy_from_slice(activations);
+        self.tone_laws();
         Ok(())
     }
 

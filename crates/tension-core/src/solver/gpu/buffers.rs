@@ -27,7 +27,7 @@ pub(super) struct NetBuffers {
     pub(super) _rows: wgpu::Buffer,
     pub(super) _slots: wgpu::Buffer,
     pub(super) floors: wgpu::Buffer,
-    pub(super) _laws: wgpu::Buffer,
+    pub(super) laws: wgpu::Buffer,
     pub(super) reduce: wgpu::Buffer,
     pub(super) params: wgpu::Buffer,
     pub(super) forced: wgpu::Buffer,
@@ -43,6 +43,8 @@ pub(super) struct NetBuffers {
     pub(super) mirror_x: Vec<[f32; 4]>,
     pub(super) mirror_prev: Vec<[f32; 4]>,
     pub(super) mirror_floors: Vec<FloorRecord>,
+    /// The spring laws last uploaded (those that follow an activation change with it).
+    pub(super) mirror_laws: Vec<SpringLaw>,
     /// The forced points and fibers uploaded, and how many.
     pub(super) uploaded_forces: (Vec<ForcedRecord>, Vec<FiberRecord>),
     pub(super) forced_count: u32,
@@ -150,7 +152,7 @@ impl NetBuffers {
         let rows = init("rows", bytemuck::cast_slice(&rows), U::STORAGE);
         let slots = init("slots", bytemuck::cast_slice(&slots), U::STORAGE);
         let floors = init("floors", bytemuck::cast_slice(&net.floors), U::STORAGE);
-        let laws = init("laws", bytemuck::cast_slice(&laws), U::UNIFORM);
+        let laws = init("laws", bytemuck::cast_slice(&laws), U::UNIFORM | U::COPY_DST);
         let header = std::mem::size_of::<ReduceHeader>() as u64;
         let reduce = empty(
             "reduce",
@@ -226,7 +228,7 @@ impl NetBuffers {
             _rows: rows,
             _slots: slots,
             floors,
-            _laws: laws,
+            laws,
             reduce,
             params,
             forced,
@@ -240,6 +242,7 @@ impl NetBuffers {
             mirror_x: vec![[f32::NAN; 4]; n],
             mirror_prev: vec![[f32::NAN; 4]; n],
             mirror_floors: net.floors.clone(),
+            mirror_laws: net.laws.clone(),
             uploaded_forces: (Vec::new(), Vec::new()),
             forced_count: 0,
         };
@@ -338,6 +341,7 @@ impl NetBuffers {
             self.mirror_prev.copy_from_slice(&self.mirror_x);
         }
         Self::upload_changes(&queue, &self.floors, &solver.floors, &mut self.mirror_floors);
+        Self::upload_changes(&queue, &self.laws, &solver.net.laws, &mut self.mirror_laws);
         let forces = forces::forced_records(&solver.net, &solver.activations, &solver.applied);
         if forces != self.uploaded_forces {
             let device = &self.gpu.shared.device;
