@@ -126,7 +126,8 @@ pub struct SolverConfig {
     /// rest (0 for none: the residual rule alone). The error is estimated from the residual and
     /// the iteration's contraction rate: a mode of the plain sweep with eigenvalue `lambda` is
     /// `1 / (1 - lambda)` times as far from equilibrium as the move it makes, so the solve goes on
-    /// until `residual / (1 - lambda) <= accuracy x largest displacement` (see
+    /// until `residual / (1 - lambda) <= 0.8 x accuracy x largest displacement` (a margin for
+    /// the estimate's `lambda`, which is approximate; see
     /// [`SolveReport::error_estimate_cm`]), with `lambda` the schedule's spectral radius. A solve
     /// whose residual has reached the f32 floor of the positions (or stopped improving for 64
     /// sweeps: a floor of switching constraints) stops there, reporting the estimate.

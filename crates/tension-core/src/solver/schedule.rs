@@ -109,6 +109,12 @@ pub(crate) struct Schedule {
     first_claim: Option<u32>,
 }
 
+/// The share of [`SolverConfig::accuracy`] the error estimate must reach before a solve stops.
+/// The estimate reads the residual through the contraction rate, which the schedule knows only
+/// approximately: on the ICT head's 45E in four increments (its lower lids sliding as they close)
+/// it read 0.94 % where the frame was 1.21 % from equilibrium, 1.29x low. Aiming at 0.8 keeps such
+/// a frame within the accuracy, for the few dozen sweeps that 20 % more of the slowest mode costs.
+const ESTIMATE_MARGIN: f32 = 0.8;
 /// The f32 floor of a residual: this many units in the last place of the largest coordinate.
 const FLOOR_ULPS: f32 = 4.0;
 /// The fewest sweeps a solve spends trying to meet the accuracy after its residual first met the
@@ -212,8 +218,9 @@ impl Schedule {
         if self.accuracy <= 0.0 {
             return true;
         }
-        // An error below the tolerance's own length is met whatever the displacement.
-        let allowed = (self.accuracy * moved_cm).max(self.tol_cm);
+        // An error below the tolerance's own length is met whatever the displacement. The estimate
+        // aims [`ESTIMATE_MARGIN`] under the accuracy.
+        let allowed = (ESTIMATE_MARGIN * self.accuracy * moved_cm).max(self.tol_cm);
         let floor = FLOOR_ULPS * extent_cm * f32::EPSILON;
         self.first_claim.get_or_insert(report.sweeps);
         if report.error_estimate_cm <= allowed || r <= floor || self.settled(report.sweeps) {
