@@ -412,14 +412,14 @@ impl Solver {
             });
         }
         self.activations[muscle as usize] = activation;
-        self.tone_laws();
+        self.tone_laws(Some(muscle));
         Ok(())
     }
 
     /// Sets the laws that follow a muscle's activation ([`crate::NetBuilder::tone_law`]) to the
-    /// activations now.
-    fn tone_laws(&mut self) {
-        for t in &self.net.toned {
+    /// activations now: those of `muscle`, or of every muscle.
+    fn tone_laws(&mut self, muscle: Option<u32>) {
+        for t in self.net.toned.iter().filter(|t| muscle.is_none_or(|m| m == t.muscle)) {
             self.net.laws[t.law as usize] = t.at(self.activations[t.muscle as usize]);
         }
     }
@@ -428,7 +428,7 @@ impl Solver {
     pub fn set_activations(&mut self, activations: &[f32]) -> Result<(), NetError> {
         self.check_activations(activations)?;
         self.activations.copy_from_slice(activations);
-        self.tone_laws();
+        self.tone_laws(None);
         Ok(())
     }
 
