@@ -152,12 +152,13 @@ fn check_6_cheek_up_eye_narrower(f: Face) {
     let s = p.scale();
     let cheek = p.region(p.lm0[41] - Vec3::Y * 1.6 * s, 0.8 * s);
     assert!(cheek.y > 0.04, "cheek rises: {cheek}");
-    // The cheek raiser is the ring's lower-lateral sector: the brow above stays where it was (the
-    // scans' cheekSquint moves it 0.02 cm against the cheek's 0.3).
+    // The cheek raiser is mostly the ring's lower-lateral sector; its weaker upper fibres draw the
+    // brow down a little (the ICT scans' cheekSquint lowers it 0.09 cm there while the cheek rises
+    // 0.41 cm, 0.23 of it), never up.
     let brow = p.region(p.lm0[19] + Vec3::Y * 0.3 * s, 0.6 * s);
     assert!(
-        brow.y.abs() < 0.25 * cheek.y,
-        "brow stays while the cheek rises: {brow} vs {cheek}"
+        brow.y < 0.1 * cheek.y && brow.y.abs() < 0.35 * cheek.y,
+        "the brow comes down a little while the cheek rises: {brow} vs {cheek}"
     );
     let (f0, f1) = (Posed::fissure(&p.lm0, true), Posed::fissure(&p.lm, true));
     assert!(f1 < f0 - 0.02, "eye narrower: {f0} -> {f1}");

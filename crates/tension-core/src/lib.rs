@@ -26,7 +26,7 @@
 //! let mp = b.add_point(Vec3::new(1.0, 1.0, 0.0), PointKind::Muscle).unwrap();
 //! b.add_arc(bone, skin, law).unwrap();
 //! b.add_muscle(Muscle { name: "m".into(), kind: MuscleKind::Linear, max_force: 0.2,
-//!     fibers: vec![Fiber { muscle_point: mp, anchor: origin, heads: vec![skin] }] }, law).unwrap();
+//!     fibers: vec![Fiber { muscle_point: mp, anchor: origin, heads: vec![skin], weight: 1.0 }] }, law).unwrap();
 //! let mut solver = Solver::new(b.build().unwrap(), SolverConfig::default());
 //! solver.set_activation(0, 1.0).unwrap();
 //! let report = solver.solve().unwrap();

@@ -1,6 +1,6 @@
 //! Muscles: sets of fibers, each a muscle point pulled towards its bone point, with heads on skin points.
 //!
-//! A fiber's pull is `activation x max_force`, directed from the muscle point to its anchor; the
+//! A fiber's pull is `activation x max_force x weight`, directed from the muscle point to its anchor; the
 //! muscle point hands it to the skin through the arcs that join it to its heads (force reflection).
 
 use glam::Vec3;
@@ -28,6 +28,10 @@ pub struct Fiber {
     pub anchor: u32,
     /// Skin points joined to the muscle point by arcs (the fiber's insertion).
     pub heads: Vec<u32>,
+    /// The share of the muscle's `max_force` this fiber pulls with, in [0, 1]: 1 for a muscle whose
+    /// fibers pull alike; less where one part of a muscle is weaker than another (the upper fibers
+    /// of the orbicularis oculi's orbital part, a frontalis's galea end).
+    pub weight: f32,
 }
 
 /// A muscle of the net: named, with fibers, a peak force and (in the solver) an activation in [0, 1].

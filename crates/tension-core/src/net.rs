@@ -372,6 +372,12 @@ impl NetBuilder {
             return Err(bad("sphincter plane normal must be finite and non-zero".into()));
         }
         for (f, fiber) in muscle.fibers.iter().enumerate() {
+            if !(fiber.weight.is_finite() && (0.0..=1.0).contains(&fiber.weight)) {
+                return Err(bad(format!(
+                    "fiber {f}: weight must be in [0, 1], got {}",
+                    fiber.weight
+                )));
+            }
             self.check_point("fiber muscle point", fiber.muscle_point)?;
             self.check_point("fiber anchor", fiber.anchor)?;
             if self.kinds[fiber.muscle_point as usize] != PointKind::Muscle {

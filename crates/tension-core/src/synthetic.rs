@@ -178,6 +178,7 @@ pub fn sheet(spec: &SheetSpec) -> Result<Sheet, NetError> {
                     muscle_point: mp,
                     anchor,
                     heads,
+                    weight: 1.0,
                 }],
             },
             head_law,

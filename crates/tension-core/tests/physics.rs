@@ -658,6 +658,7 @@ fn a_sphincter_tightens_its_ring_within_its_plane() {
             muscle_point: mp,
             anchor: centre,
             heads: vec![sp],
+            weight: 1.0,
         });
         ring.push(sp);
     }
@@ -997,6 +998,7 @@ fn a_strong_fiber_near_its_anchor_settles_instead_of_swinging() {
                     muscle_point: mp,
                     anchor,
                     heads: vec![skin],
+                    weight: 1.0,
                 }],
             },
             soft,
@@ -1101,6 +1103,7 @@ fn toned_chain() -> (TensionNet, LawId, u32, u32) {
             muscle_point: m,
             anchor,
             heads: vec![a, bb],
+            weight: 1.0,
         }],
     };
     let id = b.add_muscle(muscle, head_law).unwrap();
@@ -1154,6 +1157,7 @@ fn toning_a_law_is_checked() {
         muscle_point: m,
         anchor: o,
         heads: vec![h],
+        weight: 1.0,
     };
     let id = b
         .add_muscle(
@@ -1174,4 +1178,67 @@ fn toning_a_law_is_checked() {
     assert!(b.tone_law(LawId(0), id, 0.5).is_err(), "the null law");
     b.tone_law(plain, id, 0.5).unwrap();
     assert!(b.tone_law(plain, id, 0.5).unwrap_err().to_string().contains("already"));
+}
+
+/// Two like fibers of one muscle, each on its own skin point held by a bone arc; the second
+/// pulls `w` of the muscle's force.
+fn weighted_pair(w: f32) -> Result<(TensionNet, [u32; 2]), NetError> {
+    let mut b = NetBuilder::new();
+    let law = b.add_law(SpringLaw::new(1.0, 20.0, 1.0)).unwrap();
+    let mut fibers = Vec::new();
+    let mut skin = [0; 2];
+    for (i, weight) in [1.0, w].into_iter().enumerate() {
+        let x = 10.0 * i as f32;
+        // On one line: the pull stretches the bone arc along itself.
+        let bone = b.add_point(Vec3::new(x, -1.0, 0.0), PointKind::Bone).unwrap();
+        let s = b.add_point(Vec3::new(x, 0.0, 0.0), PointKind::Skin).unwrap();
+        let m = b.add_point(Vec3::new(x, 0.5, 0.0), PointKind::Muscle).unwrap();
+        let anchor = b.add_point(Vec3::new(x, 5.0, 0.0), PointKind::Bone).unwrap();
+        b.add_arc(bone, s, law).unwrap();
+        fibers.push(Fiber {
+            muscle_point: m,
+            anchor,
+            heads: vec![s],
+            weight,
+        });
+        skin[i] = s;
+    }
+    b.add_muscle(
+        Muscle {
+            name: "pair".into(),
+            kind: MuscleKind::Linear,
+            max_force: 0.05,
+            fibers,
+        },
+        law,
+    )?;
+    Ok((b.build().unwrap(), skin))
+}
+
+#[test]
+fn a_fiber_pulls_its_weight_of_the_muscles_force() {
+    let config = SolverConfig {
+        tolerance: 1.0e-7,
+        max_sweeps: 100_000,
+        ..SolverConfig::default()
+    };
+    let mut moved = Vec::new();
+    for w in [0.4, 0.0] {
+        let (net, [a, b]) = weighted_pair(w).unwrap();
+        let rest = [net.rest_positions()[a as usize], net.rest_positions()[b as usize]];
+        let mut s = Solver::new(net, config);
+        s.set_activation(0, 1.0).unwrap();
+        assert!(s.solve().unwrap().converged);
+        let (da, db) = ((s.position(a) - rest[0]).length(), (s.position(b) - rest[1]).length());
+        assert!(da > 1.0e-3, "the full-weight fiber moves its skin: {da}");
+        moved.push((da, db));
+    }
+    // Linear springs at these strains: the skin moves in proportion to the pull.
+    let (da, db) = moved[0];
+    assert!((db / da - 0.4).abs() < 0.02, "weight 0.4 moves {db} against {da}");
+    assert!(moved[1].1 < 1.0e-7, "weight 0 does not pull: {}", moved[1].1);
+    for bad in [-0.1, 1.5, f32::NAN, f32::INFINITY] {
+        let e = weighted_pair(bad).unwrap_err().to_string();
+        assert!(e.contains("fiber 1") && e.contains("weight"), "{e}");
+    }
 }

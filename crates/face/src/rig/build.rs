@@ -231,6 +231,8 @@ pub struct RigMap {
     pub lid_raise_cm: f32,
     /// Lower-lid rise at full tightening, cm (scaled).
     pub lid_tighten_cm: f32,
+    /// Upper-lid fall and lower-lid rise at full orbital orbicularis, cm (scaled).
+    pub lid_squint_cm: [f32; 2],
 }
 
 fn anchor_point(lm: &[Vec3; 68], a: &Anchor, mirror: bool, scale: f32) -> Vec3 {
@@ -619,7 +621,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
     // Muscles.
     let eligible: Vec<bool> = (0..n).map(|i| !kinematic[i]).collect();
     // Per muscle and side: its kind, its fibers and their summed peak force.
-    type Group = (Option<MuscleKind>, Vec<Fiber>, f32, Vec<Vec<f32>>);
+    type Group = (Option<MuscleKind>, Vec<Fiber>, Vec<f32>, Vec<Vec<f32>>);
     let mut groups: BTreeMap<(Muscle, Side), Group> = BTreeMap::new();
     let mut fibers_out = Vec::new();
     for entry in &layout.muscles {
@@ -650,7 +652,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             };
             let g = groups
                 .entry((entry.muscle, side))
-                .or_insert((None, Vec::new(), 0.0, Vec::new()));
+                .or_insert((None, Vec::new(), Vec::new(), Vec::new()));
             if g.0
                 .is_some_and(|k| std::mem::discriminant(&k) != std::mem::discriminant(&kind))
             {
@@ -660,9 +662,10 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
                 )));
             }
             g.0 = Some(kind);
+            // Each entry keeps its own force: its total over its fibers (a muscle of several
+            // entries pulls harder with some fibers than with others; see the weights below).
             let per_fiber = entry.max_force * cfg.force_scale / entry.fibers as f32;
-            // Fibers of one muscle share its peak force per fiber: keep the entry's total by weighting count.
-            g.2 += per_fiber * fibers.len() as f32;
+            g.2.extend(std::iter::repeat_n(per_fiber, fibers.len()));
             g.1.extend(fibers);
             g.3.extend(head_k);
         }
@@ -673,8 +676,15 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         SpringLaw::new(k, cfg.muscle_head.limit_stretch, cfg.muscle_head.compression)
     })?;
     let mut muscles = BTreeMap::new();
-    for ((m, side), (kind, fibers, total, head_k)) in groups {
+    for ((m, side), (kind, mut fibers, per_fiber, head_k)) in groups {
         let count = fibers.len().max(1) as f32;
+        // The muscle's peak force is its strongest fiber's; the others pull their share of it.
+        let peak = per_fiber.iter().copied().fold(0.0, f32::max);
+        if peak > 0.0 {
+            for (f, force) in fibers.iter_mut().zip(&per_fiber) {
+                f.weight = (force / peak).clamp(0.0, 1.0);
+            }
+        }
         for f in &fibers {
             fibers_out.push((f.muscle_point, f.anchor, 0));
         }
@@ -702,7 +712,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             tension_core::Muscle {
                 name,
                 kind: kind.unwrap_or(MuscleKind::Linear),
-                max_force: total / count,
+                max_force: peak,
                 fibers,
             },
             &laws,
@@ -815,6 +825,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             jaw_max_rad: layout.jaw.max_open_deg.to_radians(),
             lid_raise_cm: layout.lids.raise_cm * layout_scale,
             lid_tighten_cm: layout.lids.tighten_cm * layout_scale,
+            lid_squint_cm: layout.lids.squint().map(|v| v * layout_scale),
         },
     ))
 }
@@ -1028,6 +1039,7 @@ fn build_entry(
                 muscle_point: mp,
                 anchor,
                 heads,
+                weight: 1.0,
             });
             head_k.push(ks);
             Ok(())

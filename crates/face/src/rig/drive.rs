@@ -261,15 +261,23 @@ impl Face {
             let frac = |cm: f32, travel: f32| if travel > 0.0 { cm / travel } else { 0.0 };
             // Raising lifts the upper margin, tightening lifts the lower one (and the upper a little),
             // the orbital part raises the cheek under the lower lid: distances mid-lid, as fractions of
-            // each margin's closing travel. At 1 both margins meet; neither goes past.
+            // each margin's closing travel. At 1 both margins meet where a blink closes them; the
+            // lower may rise past that point (a squint lifts it further than a blink does) as long
+            // as it stays below the upper margin.
             let raise = frac(
                 m.get(Muscle::LevatorPalpebraeSuperioris, side) * self.map.lid_raise_cm,
                 up_cm,
             );
             let tighten = m.get(Muscle::OrbicularisOculiPalpebral, side) * self.map.lid_tighten_cm;
-            let cheek = m.get(Muscle::OrbicularisOculiOrbital, side) * 0.6 * self.map.lid_tighten_cm;
-            let upper = (close - raise + frac(0.3 * tighten, up_cm)).min(1.0);
-            let lower = (close + frac(tighten + cheek, lo_cm)).clamp(0.0, 1.0);
+            let orbital = m.get(Muscle::OrbicularisOculiOrbital, side);
+            let cheek = orbital * self.map.lid_squint_cm[1];
+            let upper = (close - raise + frac(0.3 * tighten + orbital * self.map.lid_squint_cm[0], up_cm)).min(1.0);
+            let room = if lo_cm > 0.0 {
+                1.0 + (1.0 - upper) * up_cm / lo_cm
+            } else {
+                1.0
+            };
+            let lower = (close + frac(tighten + cheek, lo_cm)).clamp(0.0, room.max(1.0));
             for lid in self.map.lid_margins.iter().filter(|l| l.eye == e) {
                 let f = if lid.lower { lower } else { upper };
                 change.hinge_angles.push((lid.body, f * lid.close_rad));

@@ -154,6 +154,18 @@ pub struct LidLayout {
     /// closure, mid-lid), cm: a blink moves the lower lid mostly nasally, little up.
     #[serde(default)]
     pub lower_nasal_cm: f32,
+    /// How far the orbital orbicularis (AU 6E) squeezes the eye mid-lid, cm: `[upper margin down,
+    /// lower margin up]`. The cheek it raises pushes the lower lid up; its upper fibres lower the
+    /// upper lid a little. Absent: the lower margin rises 0.6 of `tighten_cm`, the upper stays.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub squint_cm: Option<[f32; 2]>,
+}
+
+impl LidLayout {
+    /// [`LidLayout::squint_cm`], or its default.
+    pub fn squint(&self) -> [f32; 2] {
+        self.squint_cm.unwrap_or([0.0, 0.6 * self.tighten_cm])
+    }
 }
 
 /// A whole muscle layout file.
@@ -323,10 +335,15 @@ impl MuscleLayout {
             && self.lids.lower_nasal_cm.is_finite()
             && (0.0..=MAX_LID_CM).contains(&self.lids.raise_cm)
             && (0.0..=MAX_LID_CM).contains(&self.lids.tighten_cm)
-            && (0.0..=MAX_LID_CM).contains(&self.lids.lower_nasal_cm))
+            && (0.0..=MAX_LID_CM).contains(&self.lids.lower_nasal_cm)
+            && self
+                .lids
+                .squint()
+                .iter()
+                .all(|v| v.is_finite() && (0.0..=MAX_LID_CM).contains(v)))
         {
             return Err(top(format!(
-                "lids.raise_cm, lids.tighten_cm and lids.lower_nasal_cm must be in [0, {MAX_LID_CM}]"
+                "lids.raise_cm, lids.tighten_cm, lids.lower_nasal_cm and lids.squint_cm must be in [0, {MAX_LID_CM}]"
             )));
         }
         for (i, m) in self.muscles.iter().enumerate() {

@@ -23,10 +23,13 @@ pub(crate) fn fiber_records(net: &TensionNet, activations: &[f32]) -> Vec<FiberR
             MuscleKind::Sphincter { normal } => normal,
         };
         for (f, fiber) in muscle.fibers.iter().enumerate() {
+            if fiber.weight == 0.0 {
+                continue;
+            }
             fibers.push(FiberRecord {
                 muscle_point: fiber.muscle_point,
                 anchor: fiber.anchor,
-                force,
+                force: force * fiber.weight,
                 taper_cm: net.fiber_taper[m][f],
                 plane_normal: [normal.x, normal.y, normal.z, 0.0],
             });
