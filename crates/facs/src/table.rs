@@ -175,7 +175,10 @@ static DEFAULT_ROWS: &[(u8, &[MuscleWeight])] = &[
     (39, &[w(NasalisTransverse, 1.0)]),
     (42, &[w(OrbicularisOculiPalpebral, 0.4)]),
     (44, &[w(OrbicularisOculiPalpebral, 0.6)]),
-    (45, &[w(OrbicularisOculiPalpebral, 0.5)]),
+    // A blink is the pretarsal part, on the tarsus that the lid's hinge carries, with the levator
+    // let go; the preseptal lid and the brow above stay (ICT-FaceKit's eyeBlink moves the brow
+    // under 0.4 mm), so little of the ring pulls. A wink (46) squeezes.
+    (45, &[w(OrbicularisOculiPalpebral, 0.2)]),
     (46, &[w(OrbicularisOculiPalpebral, 0.6)]),
 ];
 

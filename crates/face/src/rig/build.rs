@@ -412,6 +412,14 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         SpringLaw::new(cfg.skin.stiffness, cfg.commissure_limit_stretch, cfg.skin.compression)
             .with_shape(cfg.commissure_shape),
     )?;
+    // The lids' skin is the body's thinnest (anatomy.md: under 1 mm): it bends as much more easily
+    // than the face's skin as it stretches, so its bending arcs are scaled by the same ratio (and
+    // carry a blink's pull no further up the brow than its own arcs do).
+    let lid_bend_law = b.add_law(SpringLaw::new(
+        cfg.bending.stiffness * cfg.lid_skin.stiffness / cfg.skin.stiffness,
+        cfg.lid_skin.limit_stretch,
+        cfg.bending.compression,
+    ))?;
     let corner_bend_law = b.add_law(SpringLaw::new(
         cfg.bending.stiffness,
         cfg.commissure_limit_stretch,
@@ -486,7 +494,18 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
             && pos[o1 as usize] != pos[o2 as usize]
         {
             let corner = corner || (commissure[o1 as usize] && commissure[o2 as usize]);
-            b.add_arc(o1, o2, if corner { corner_bend_law } else { bend_law })?;
+            let lid = lid_area[o1 as usize] || lid_area[o2 as usize];
+            b.add_arc(
+                o1,
+                o2,
+                if corner {
+                    corner_bend_law
+                } else if lid {
+                    lid_bend_law
+                } else {
+                    bend_law
+                },
+            )?;
         }
     }
     let mut ring: Vec<Vec<u32>> = vec![Vec::new(); n];
