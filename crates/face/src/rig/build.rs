@@ -639,7 +639,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
 
     // Muscles.
     let eligible: Vec<bool> = (0..n).map(|i| !kinematic[i]).collect();
-    // Per muscle and side: its kind, its fibers and their summed peak force.
+    // Per muscle and side: its kind, its fibers, each fiber's peak force and its heads' stiffnesses.
     type Group = (Option<MuscleKind>, Vec<Fiber>, Vec<f32>, Vec<Vec<f32>>);
     let mut groups: BTreeMap<(Muscle, Side), Group> = BTreeMap::new();
     let mut fibers_out = Vec::new();
