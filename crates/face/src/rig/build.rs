@@ -78,19 +78,26 @@ pub struct RigConfig {
     /// The share of its heads' stiffness a relaxed muscle keeps (1: as stiff as when it pulls). A
     /// muscle stiffens as it contracts; a relaxed one is soft, so its muscle points do not tie the
     /// skin its heads reach into one piece while another muscle moves that skin. Between, the
-    /// stiffness follows the activation linearly ([`tension_core::NetBuilder::tone_law`]).
+    /// stiffness follows the activation linearly ([`tension_core::NetBuilder::tone_law`]). Default
+    /// 0.3 (0.5 until the fascia, [`RigConfig::muscle_fascia`], held relaxed muscle points in place).
     pub relaxed_head_share: f32,
+    /// The fascia under a muscle, as a share of its heads' summed stiffness (0: none): loose
+    /// tissue binds each muscle point to the bone under [`FASCIA_ARCS`] of its heads, so a relaxed
+    /// muscle point, held only by its soft heads, does not slide to another rest on its floor
+    /// (which made the pose depend on the path to it). Arcs in several directions hold it
+    /// sideways too; they slacken when compressed.
+    pub muscle_fascia: f32,
 }
 
 impl Default for RigConfig {
     fn default() -> Self {
         Self {
-            skin: SpringLaw::new(0.5, 1.6, 0.35).with_shape(1.0),
+            skin: SpringLaw::new(0.5, 1.6, 0.35).with_shape(1.1),
             bending: SpringLaw::new(0.3, 1.6, 1.0),
             lid_skin: SpringLaw::new(0.25, 2.5, 0.1).with_shape(5.0),
             muscle_head: SpringLaw::new(30.0, 1.5, 0.3),
             tissue_shear: 0.5,
-            tissue_normal: 6.0,
+            tissue_normal: 5.0,
             tissue_limit_stretch: 40.0,
             jaw_tissue_factor: 2.0,
             force_scale: 15.0,
@@ -103,7 +110,8 @@ impl Default for RigConfig {
             tissue_min_thickness: 0.8,
             midline_band_cm: MIDLINE_BAND_CM,
             midline_reach: MIDLINE_REACH,
-            relaxed_head_share: 0.5,
+            relaxed_head_share: 0.3,
+            muscle_fascia: MUSCLE_FASCIA,
         }
     }
 }
@@ -135,6 +143,7 @@ impl RigConfig {
         "midline_band",
         "midline_reach",
         "relaxed_head_share",
+        "muscle_fascia",
     ];
 
     /// Sets one scalar parameter by name (see [`RigConfig::PARAMETERS`]); the value must be finite
@@ -168,6 +177,7 @@ impl RigConfig {
             "midline_band" => self.midline_band_cm = value,
             "midline_reach" => self.midline_reach = value,
             "relaxed_head_share" if value <= 1.0 => self.relaxed_head_share = value,
+            "muscle_fascia" => self.muscle_fascia = value,
             "skin_limit" | "head_falloff" | "commissure_limit" => {
                 return Err(format!("{name} must be greater than 1, got {value}"));
             }
@@ -707,6 +717,7 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         for f in &fibers {
             fibers_out.push((f.muscle_point, f.anchor, 0));
         }
+        let fascia: Vec<(u32, Vec<u32>)> = fibers.iter().map(|f| (f.muscle_point, f.heads.clone())).collect();
         let name = if m.is_midline() {
             m.name().to_string()
         } else {
@@ -739,6 +750,32 @@ pub fn build_net(input: &RigInput, layout: &MuscleLayout, cfg: &RigConfig) -> Re
         if let Some(own) = &own {
             for &law in &own.laws {
                 b.tone_law(law, id, cfg.relaxed_head_share)?;
+            }
+        }
+        if cfg.muscle_fascia > 0.0 {
+            // The fascia under a muscle: each muscle point is bound to the bone under some of its
+            // heads by loose tissue (arcs in several directions hold it from sliding as well).
+            let ks: Vec<f32> = head_k
+                .iter()
+                .map(|ks| cfg.muscle_fascia * ks.iter().sum::<f32>() / FASCIA_ARCS as f32)
+                .collect();
+            let fascia_laws = LawBins::new(&mut b, &ks, 2, |k| SpringLaw::new(k, FASCIA_LIMIT, FASCIA_COMPRESSION))?;
+            for (((mp, heads), k), hk) in fascia.iter().zip(&ks).zip(&head_k) {
+                // The bone the muscle lies on: that of its stiffest (nearest) head; the fascia
+                // binds it to that bone only, as the tissue arcs bind skin (an opening jaw does not
+                // tear a muscle over both jaws from either).
+                let Some(near) = hk.iter().enumerate().max_by(|a, c| a.1.total_cmp(c.1)).map(|(j, _)| j) else {
+                    continue;
+                };
+                let Some(&(body, ..)) = attach[heads[near] as usize].first() else {
+                    continue;
+                };
+                let step = heads.len().div_ceil(FASCIA_ARCS).max(1);
+                for &h in heads.iter().step_by(step) {
+                    if let Some(&(_, _, bone)) = attach[h as usize].iter().find(|a| a.0 == body) {
+                        b.add_arc(*mp, bone, fascia_laws.law(*k))?;
+                    }
+                }
             }
         }
         muscles.insert((m, side), id);
@@ -1160,6 +1197,19 @@ fn painted_by_fiber(
     }
     Some(out)
 }
+
+/// A fascia arc's limit stretch: far past any pose, so it never binds.
+const FASCIA_LIMIT: f32 = 4.0;
+/// A fascia arc's compression factor: loose tissue slackens when compressed.
+const FASCIA_COMPRESSION: f32 = 0.02;
+/// How many fascia arcs bind a muscle point to the bone under its heads (spread over its heads).
+pub const FASCIA_ARCS: usize = 6;
+/// The fascia's stiffness, as a share of a muscle point's summed head stiffness (see
+/// [`RigConfig::muscle_fascia`]): it holds relaxed muscle points in place, so that 29E+L30C+34E
+/// ends where it does in one increment in five too (0.0155 cm apart without it, with relaxed heads
+/// at 0.25), at the cost of a few per cent of a smile's travel on the default head (7 % at 0.01,
+/// 16 % at 0.03).
+const MUSCLE_FASCIA: f32 = 0.01;
 
 /// How far below the condyles the mandible's full-opening centre of rotation lies, cm: Mehl's 32.4
 /// +- 7.4 mm (anatomy.md section 4) at mean + 1 sd, fitted on ICT-FaceKit's jawOpen (the chin's path:
