@@ -101,6 +101,39 @@ fn bad_layouts_are_typed_errors_that_say_where() {
 }
 
 #[test]
+fn the_fascia_is_set_by_name_and_off_at_zero() {
+    let head = generate_head(&HeadParams::default(), 2500).expect("head");
+    let layout = MuscleLayout::default_layout().expect("layout");
+    let build = |cfg: &RigConfig| {
+        Face::new(RigInput::generated(&head), &layout, cfg, Face::default_solver_config()).expect("face")
+    };
+    let mut off = RigConfig::default();
+    off.set("muscle_fascia", 0.0).expect("0 turns the fascia off");
+    let (with, without) = (build(&RigConfig::default()), build(&off));
+    let arcs = |f: &Face| f.solver().net().arc_count();
+    let muscle_points = with
+        .solver()
+        .net()
+        .kinds()
+        .iter()
+        .filter(|k| **k == tension_core::PointKind::Muscle)
+        .count();
+    // Each muscle point is bound to the bone under at most FASCIA_ARCS of its heads.
+    let extra = arcs(&with) - arcs(&without);
+    assert!(
+        extra >= muscle_points && extra <= face::rig::build::FASCIA_ARCS * muscle_points,
+        "{extra} fascia arcs for {muscle_points} muscle points"
+    );
+    for bad in [-0.01, f32::NAN, f32::INFINITY] {
+        assert!(
+            off.set("muscle_fascia", bad).is_err(),
+            "muscle_fascia = {bad} is refused"
+        );
+    }
+    assert!(off.set("tissue_shear", 0.0).is_err(), "only the fascia may be 0");
+}
+
+#[test]
 fn hints_that_do_not_fit_the_mesh_are_errors() {
     let head = generate_head(&HeadParams::default(), 2500).expect("head");
     let layout = MuscleLayout::default_layout().expect("layout");
