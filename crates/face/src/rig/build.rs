@@ -1199,7 +1199,9 @@ fn painted_by_fiber(
     Some(out)
 }
 
-/// A fascia arc's limit stretch: far past any pose, so it never binds.
+/// A fascia arc's limit stretch: its law stiffens towards it enough to hold the muscle points that
+/// 27E pulls off their bone (at 3 two of them went past it on the default head; at 6 and at 100
+/// relaxed muscle points drifted again, 0.016 cm between one increment and five).
 const FASCIA_LIMIT: f32 = 4.0;
 /// A fascia arc's compression factor: loose tissue slackens when compressed.
 const FASCIA_COMPRESSION: f32 = 0.02;
