@@ -149,8 +149,11 @@ impl RigConfig {
     /// Sets one scalar parameter by name (see [`RigConfig::PARAMETERS`]); the value must be finite
     /// and positive (limits greater than 1, compression at most 1; `muscle_fascia` may be 0: none).
     pub fn set(&mut self, name: &str, value: f32) -> Result<(), String> {
-        let may_be_zero = name == "muscle_fascia";
-        if !(value.is_finite() && (value > 0.0 || (may_be_zero && value == 0.0))) {
+        if name == "muscle_fascia" {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(format!("{name} must be finite and at least 0 (0: none), got {value}"));
+            }
+        } else if !(value.is_finite() && value > 0.0) {
             return Err(format!("{name} must be finite and positive, got {value}"));
         }
         match name {
